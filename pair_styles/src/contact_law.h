@@ -1,0 +1,228 @@
+/* ----------------------------------------------------------------------
+   tropdem — the physics of one sphere–sphere contact, as plain functions over plain structs.
+
+   Coarse law = PFC "rrlinear" (seed Eqs. 1–8), fine law = PFC "arrlinear" (Eqs. 1–10):
+     K_n = E_mod pi r^2 / (R_i + R_j), r = min(R_i, R_j)          (Eq. 2)
+     K_s = K_n / kratio
+     f_n = K_n delta for delta > 0, never tensile                   (Eq. 1)
+     f_s <- rot(f_s) + K_s du_s,  |f_s| <= mu f_n                   (Eqs. 3-4)
+     R_m = R_i R_j / (R_i + R_j),  K_r = K_s R_m^2                  (Eqs. 5-6)
+     M_r <- rot(M_r) + K_r dtheta_b,  |M_r| <= mu_r f_n R_m         (Eqs. 7-8)
+     fine only: F_a = F0 (g <= 0), F0 (1 - g/D0) (0 < g < D0), 0    (Eqs. 9-10)
+   Caps use the linear normal force only. Shear force and rolling moment are reset to zero when
+   the linear contact opens (PFC resetForcesAndMoments). Optional viscous dashpots (critical
+   damping ratios beta_n, beta_s; off by default) act on top and are not part of the caps.
+
+   Conventions (documented in doc/pair_granular_tropdem.md):
+     n     unit normal from particle i to particle j; gap g = |x_j - x_i| - R_i - R_j
+     force returned = force on i (j receives the opposite)
+     shear history  = tangential spring force on i        (odd under i <-> j)
+     rolling history = rolling moment on i                (odd under i <-> j: M_j = -M_i)
+   The lever from a centre to the contact point is R - delta/2 (contact point midway in the
+   overlap, as PFC); relative velocities and shear torques both use it.
+   No LAMMPS types, no I/O: the pair style, single() and the unit tests share these formulas.
+------------------------------------------------------------------------- */
+#ifndef TROPDEM_CONTACT_LAW_H
+#define TROPDEM_CONTACT_LAW_H
+
+#include <cmath>
+
+namespace tropdem {
+
+enum Phase { PHASE_NONE = 0, PHASE_COARSE = 1, PHASE_FINE = 2 };
+
+// One parameter set (coarse or fine). f0 = d0 = 0 means no attraction.
+struct LawParams {
+  double emod = 0.0;      // Pa, stress-like modulus of Eq. 2
+  double kratio = 1.0;    // K_n / K_s
+  double mu = 0.0;        // sliding friction coefficient
+  double mur = 0.0;       // rolling friction coefficient
+  double f0 = 0.0;        // N, attraction at contact
+  double d0 = 0.0;        // m, attraction range beyond contact
+  double betan = 0.0;     // normal dashpot, fraction of critical damping
+  double betas = 0.0;     // shear dashpot, fraction of critical damping
+  // interaction range beyond touching (m)
+  double range() const { return (f0 > 0.0) ? d0 : 0.0; }
+};
+
+// Per-contact state carried from step to step (what the contact memory stores).
+struct ContactHistory {
+  double fs[3];    // N, shear spring force on i
+  double mr[3];    // N m, rolling moment on i
+};
+constexpr int HISTORY_SIZE = 6;    // doubles of ContactHistory
+
+// Geometry and kinematics of a pair at the current step.
+struct PairState {
+  double n[3];        // unit normal i -> j
+  double dist;        // m, centre distance
+  double ri, rj;      // m, radii
+  double vi[3], vj[3];    // m/s, centre velocities
+  double wi[3], wj[3];    // rad/s, angular velocities
+  double meff;        // kg, m_i m_j / (m_i + m_j) (only used by dashpots)
+};
+
+// Everything a step of the law produces (also what single() reports).
+struct ContactResult {
+  double force[3] = {0, 0, 0};      // N, total force on i
+  double torque_i[3] = {0, 0, 0};   // N m, torque on i
+  double torque_j[3] = {0, 0, 0};   // N m, torque on j
+  double gap = 0.0;                 // m
+  double fn = 0.0;                  // N, linear normal force (>= 0)
+  double fa = 0.0;                  // N, attraction magnitude
+  double fs[3] = {0, 0, 0};         // N, tangential force on i (spring + dashpot)
+  double mr[3] = {0, 0, 0};         // N m, rolling moment on i
+  bool sliding = false;
+  bool rolling_slip = false;
+  bool interacting = false;         // any force acts
+};
+
+inline double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double len3(const double *a) { return std::sqrt(dot3(a, a)); }
+inline void cross3(const double *a, const double *b, double *c)
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// Eq. 2: K_n = E_mod pi r^2 / (R_i + R_j), r = min(R_i, R_j)
+inline double normal_stiffness(const LawParams &p, double ri, double rj)
+{
+  const double r = (ri < rj) ? ri : rj;
+  return p.emod * M_PI * r * r / (ri + rj);
+}
+
+// Eqs. 9-10: attraction magnitude at gap g (g <= 0: full F0).
+inline double attraction(const LawParams &p, double gap)
+{
+  if (p.f0 <= 0.0) return 0.0;
+  if (gap <= 0.0) return p.f0;
+  if (gap >= p.d0) return 0.0;
+  return p.f0 * (1.0 - gap / p.d0);
+}
+
+// Turn a tangential vector stored in an earlier tangent plane into the current one, keeping
+// its magnitude (the rigid rotation of PFC/LAMMPS to first order in the normal's rotation).
+inline void rotate_into_plane(double *v, const double *n)
+{
+  const double vn = dot3(v, n);
+  if (vn == 0.0) return;
+  const double mag2 = dot3(v, v);
+  for (int k = 0; k < 3; k++) v[k] -= vn * n[k];
+  const double proj2 = dot3(v, v);
+  if (proj2 > 0.0) {
+    const double s = std::sqrt(mag2 / proj2);
+    for (int k = 0; k < 3; k++) v[k] *= s;
+  }
+}
+
+inline void clear_history(ContactHistory &h)
+{
+  for (int k = 0; k < 3; k++) h.fs[k] = h.mr[k] = 0.0;
+}
+
+// Does a pair at this gap interact under parameter set p? (history must be kept while true)
+inline bool in_range(const LawParams &p, double gap) { return gap < p.range() || gap < 0.0; }
+
+/* One time step of the law. With `advance` the springs take this step's increments and `h` is
+   updated in place; without it (single(), and the set-up force evaluation of a run, which must
+   reproduce the force of the step that stored the history) the stored springs are used as they
+   are and `h` is left alone. */
+inline ContactResult contact_step(const LawParams &p, const PairState &s, ContactHistory &h,
+                                  double dt, bool advance = true)
+{
+  ContactResult out;
+  out.gap = s.dist - s.ri - s.rj;
+  const double delta = -out.gap;
+  const double *n = s.n;
+
+  out.fa = attraction(p, out.gap);
+  if (delta <= 0.0) {
+    // open linear contact: springs return to zero; only attraction can act
+    if (advance) clear_history(h);
+    for (int k = 0; k < 3; k++) out.force[k] = out.fa * n[k];
+    out.interacting = out.fa > 0.0;
+    return out;
+  }
+  out.interacting = true;
+
+  const double kn = normal_stiffness(p, s.ri, s.rj);
+  const double ks = kn / p.kratio;
+  const double ai = s.ri - 0.5 * delta;    // centre -> contact point levers
+  const double aj = s.rj - 0.5 * delta;
+  out.fn = kn * delta;
+
+  // velocity of j relative to i at the contact point
+  double wxn_i[3], wxn_j[3], vrel[3];
+  cross3(s.wi, n, wxn_i);
+  cross3(s.wj, n, wxn_j);
+  for (int k = 0; k < 3; k++) vrel[k] = (s.vj[k] - aj * wxn_j[k]) - (s.vi[k] + ai * wxn_i[k]);
+  const double vn = dot3(vrel, n);    // > 0: separating
+  double vt[3];
+  for (int k = 0; k < 3; k++) vt[k] = vrel[k] - vn * n[k];
+
+  // shear spring: j's relative tangential motion drags i along
+  double fs[3] = {h.fs[0], h.fs[1], h.fs[2]};
+  rotate_into_plane(fs, n);
+  if (advance)
+    for (int k = 0; k < 3; k++) fs[k] += ks * vt[k] * dt;
+  const double fscap = p.mu * out.fn;
+  const double fsmag = len3(fs);
+  if (fsmag > fscap) {
+    const double r = (fsmag > 0.0) ? fscap / fsmag : 0.0;
+    for (int k = 0; k < 3; k++) fs[k] *= r;
+    out.sliding = true;
+  }
+
+  // rolling: bend part of the relative rotation of j with respect to i (no twist)
+  const double rm = s.ri * s.rj / (s.ri + s.rj);
+  const double kr = ks * rm * rm;
+  double dth[3];
+  for (int k = 0; k < 3; k++) dth[k] = (s.wj[k] - s.wi[k]) * dt;
+  const double dtw = dot3(dth, n);
+  double mr[3] = {h.mr[0], h.mr[1], h.mr[2]};
+  rotate_into_plane(mr, n);
+  if (advance)
+    for (int k = 0; k < 3; k++) mr[k] += kr * (dth[k] - dtw * n[k]);
+  const double mrcap = p.mur * out.fn * rm;
+  const double mrmag = len3(mr);
+  if (mrmag > mrcap) {
+    const double r = (mrmag > 0.0) ? mrcap / mrmag : 0.0;
+    for (int k = 0; k < 3; k++) mr[k] *= r;
+    out.rolling_slip = true;
+  }
+
+  if (advance) {
+    for (int k = 0; k < 3; k++) {
+      h.fs[k] = fs[k];
+      h.mr[k] = mr[k];
+    }
+  }
+
+  // optional dashpots (PFC dashpot mode 0 in the normal direction; the shear dashpot is off
+  // while the contact slides so that the tangential force never exceeds the Coulomb cap)
+  double fnd = 0.0, fsd[3] = {0.0, 0.0, 0.0};
+  if (p.betan > 0.0) fnd = 2.0 * p.betan * std::sqrt(s.meff * kn) * vn;
+  if (p.betas > 0.0 && !out.sliding)
+    for (int k = 0; k < 3; k++) fsd[k] = 2.0 * p.betas * std::sqrt(s.meff * ks) * vt[k];
+
+  for (int k = 0; k < 3; k++) {
+    out.fs[k] = fs[k] + fsd[k];
+    out.mr[k] = mr[k];
+    out.force[k] = (-out.fn + fnd + out.fa) * n[k] + out.fs[k];
+  }
+
+  // torques: shear force applied at the contact point, plus the rolling couple
+  double nxf[3];
+  cross3(n, out.fs, nxf);
+  for (int k = 0; k < 3; k++) {
+    out.torque_i[k] = ai * nxf[k] + mr[k];
+    out.torque_j[k] = aj * nxf[k] - mr[k];
+  }
+  return out;
+}
+
+}    // namespace tropdem
+
+#endif

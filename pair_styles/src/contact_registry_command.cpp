@@ -1,0 +1,82 @@
+/* ----------------------------------------------------------------------
+   tropdem — command contact_registry, see contact_registry_command.h
+------------------------------------------------------------------------- */
+#include "contact_registry_command.h"
+
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_contact_registry.h"
+#include "force.h"
+#include "pair_granular_tropdem.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+
+void ContactRegistryCommand::command(int narg, char **arg)
+{
+  if (narg < 1)
+    error->all(FLERR, "contact_registry: expected record, freeze, write, read, clear or info");
+  if (!domain->box_exist) error->all(FLERR, "contact_registry command before simulation box is defined");
+  auto *pair = dynamic_cast<PairGranularTropdem *>(force->pair_match("granular/tropdem", 1, 0));
+  if (!pair) error->all(FLERR, "contact_registry needs pair_style granular/tropdem");
+  FixContactRegistry *reg = pair->registry();
+  const std::string what = arg[0];
+
+  if (what == "record") {
+    if (narg != 1) error->all(FLERR, "contact_registry record: takes no arguments");
+    reg->start_recording();
+    pair->request_rephase();
+    utils::logmesg(lmp, "contact_registry: recording (contacts follow the coarse law; {} pairs "
+                        "registered so far)\n", reg->size());
+  } else if (what == "freeze") {
+    double margin = std::numeric_limits<double>::infinity();
+    for (int iarg = 1; iarg < narg; iarg += 2) {
+      if (strcmp(arg[iarg], "margin") != 0)
+        error->all(FLERR, "contact_registry freeze: unknown keyword '{}' (expected 'margin')",
+                   arg[iarg]);
+      if (iarg + 1 >= narg) error->all(FLERR, "contact_registry freeze: missing value after 'margin'");
+      if (strcmp(arg[iarg + 1], "inf") == 0)
+        margin = std::numeric_limits<double>::infinity();
+      else {
+        if (!utils::is_double(arg[iarg + 1]))
+          error->all(FLERR, "contact_registry freeze: 'margin {}' is not a number or 'inf'",
+                     arg[iarg + 1]);
+        margin = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (margin < 0.0)
+          error->all(FLERR, "contact_registry freeze: 'margin {}' must be >= 0", arg[iarg + 1]);
+      }
+    }
+    if (!reg->recording()) error->all(FLERR, "contact_registry freeze: no recording window is open");
+    const bigint dropped = reg->freeze(margin);
+    pair->request_rephase();
+    utils::logmesg(lmp, "contact_registry: frozen with margin {}: {} coarse pairs registered, {} "
+                        "dropped by the margin\n", margin, reg->size(), dropped);
+  } else if (what == "write") {
+    if (narg != 2) error->all(FLERR, "contact_registry write: expected one file name");
+    reg->write_file(arg[1]);
+    utils::logmesg(lmp, "contact_registry: {} pairs written to {}\n", reg->size(), arg[1]);
+  } else if (what == "read") {
+    if (narg < 2 || narg > 3 || (narg == 3 && strcmp(arg[2], "append") != 0))
+      error->all(FLERR, "contact_registry read: expected 'read FILE [append]'");
+    const bigint n = reg->read_file(arg[1], narg == 3);
+    pair->request_rephase();
+    utils::logmesg(lmp, "contact_registry: {} pairs read from {}, {} registered\n", n, arg[1],
+                   reg->size());
+  } else if (what == "clear") {
+    if (narg != 1) error->all(FLERR, "contact_registry clear: takes no arguments");
+    reg->clear();
+    pair->request_rephase();
+  } else if (what == "info") {
+    utils::logmesg(lmp, "contact_registry: {} coarse pairs registered, recording {}\n",
+                   reg->size(), reg->recording() ? "on" : "off");
+  } else
+    error->all(FLERR,
+               "contact_registry: unknown action '{}' (expected record, freeze, write, read, "
+               "clear or info)",
+               what);
+}

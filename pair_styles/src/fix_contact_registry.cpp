@@ -1,0 +1,301 @@
+/* ----------------------------------------------------------------------
+   tropdem — fix TROPDEM/REGISTRY, see fix_contact_registry.h
+------------------------------------------------------------------------- */
+#include "fix_contact_registry.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "neighbor.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+using namespace LAMMPS_NS;
+
+FixContactRegistry::FixContactRegistry(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), records(0), recording_(false)
+{
+  if (narg != 3) error->all(FLERR, "Illegal fix {} command: takes no arguments", style);
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  maxexchange_dynamic = 1;
+  maxexchange = 1;
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+}
+
+FixContactRegistry::~FixContactRegistry()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+}
+
+void FixContactRegistry::update_exchange_size()
+{
+  maxexchange = records.max_packed_size(atom->nlocal);
+}
+
+bigint FixContactRegistry::size() const
+{
+  bigint n = 0, all = 0;
+  for (int i = 0; i < atom->nlocal; i++) n += records.count(i);
+  MPI_Allreduce(&n, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  return all / 2;    // both atoms of a pair hold it
+}
+
+void FixContactRegistry::start_recording()
+{
+  recording_ = true;
+}
+
+void FixContactRegistry::clear()
+{
+  records.clear_all();
+  update_exchange_size();
+}
+
+/* ----------------------------------------------------------------------
+   keep the registered pairs whose current gap is <= margin. The partner is found among owned
+   and ghost atoms (closest image); one that is not there is farther than the ghost cutoff,
+   which exceeds the largest R_i + R_j + skin, so a finite margin must be below the skin.
+------------------------------------------------------------------------- */
+
+bigint FixContactRegistry::freeze(double margin)
+{
+  recording_ = false;
+  const bool all = std::isinf(margin);
+  if (!all && margin >= neighbor->skin)
+    error->all(FLERR,
+               "contact_registry freeze margin {} must be smaller than the neighbor skin {} "
+               "(or 'inf' to keep every pair that ever touched)",
+               margin, neighbor->skin);
+  bigint dropped = 0;
+  if (!all) {
+    const int nlocal = atom->nlocal;
+    double **x = atom->x;
+    double *radius = atom->radius;
+    for (int i = 0; i < nlocal; i++) {
+      for (int k = records.count(i) - 1; k >= 0; k--) {
+        const int m = atom->map(records.tag(i, k));
+        bool keep = false;
+        if (m >= 0) {
+          const int j = domain->closest_image(i, m);
+          const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+          const double gap = std::sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j];
+          keep = gap <= margin;
+        }
+        if (!keep) {
+          records.remove(i, k);
+          dropped++;
+        }
+      }
+    }
+  }
+  bigint alldropped = 0;
+  MPI_Allreduce(&dropped, &alldropped, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  update_exchange_size();
+  return alldropped / 2;
+}
+
+/* ----------------------------------------------------------------------
+   plain-text file: a comment header, then one "id1 id2" line per pair (id1 < id2)
+------------------------------------------------------------------------- */
+
+void FixContactRegistry::write_file(const std::string &path)
+{
+  const int nlocal = atom->nlocal;
+  tagint *tag = atom->tag;
+  std::vector<tagint> mine;
+  for (int i = 0; i < nlocal; i++)
+    for (int k = 0; k < records.count(i); k++) {
+      const tagint t = records.tag(i, k);
+      if (tag[i] < t) {
+        mine.push_back(tag[i]);
+        mine.push_back(t);
+      }
+    }
+  int n = (int) mine.size();
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<tagint> all;
+  if (comm->me == 0) {
+    int total = 0;
+    for (int p = 0; p < comm->nprocs; p++) {
+      displs[p] = total;
+      total += counts[p];
+    }
+    all.resize(total > 0 ? total : 1);
+  }
+  MPI_Gatherv(mine.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(),
+              MPI_LMP_TAGINT, 0, world);
+  int ok = 1;
+  if (comm->me == 0) {
+    const size_t npair = (displs.empty() ? 0 : (size_t) (displs.back() + counts.back())) / 2;
+    std::vector<std::pair<tagint, tagint>> pairs(npair);
+    for (size_t p = 0; p < npair; p++) pairs[p] = {all[2 * p], all[2 * p + 1]};
+    std::sort(pairs.begin(), pairs.end());
+    FILE *fp = fopen(path.c_str(), "w");
+    if (!fp)
+      ok = 0;
+    else {
+      fmt::print(fp, "# tropdem contact registry: {} coarse pairs (atom IDs id1 < id2)\n", npair);
+      for (auto &pr : pairs) fmt::print(fp, "{} {}\n", pr.first, pr.second);
+      fclose(fp);
+    }
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok) error->all(FLERR, "contact_registry write: cannot open file {}", path);
+}
+
+bigint FixContactRegistry::read_file(const std::string &path, bool append)
+{
+  // rank 0 parses and checks the whole file, then broadcasts the pairs
+  std::vector<tagint> pairs;
+  std::string msg;
+  if (comm->me == 0) {
+    FILE *fp = fopen(path.c_str(), "r");
+    if (!fp)
+      msg = fmt::format("contact_registry read: cannot open file {}", path);
+    else {
+      char line[1024];
+      int lineno = 0;
+      while (fgets(line, sizeof(line), fp)) {
+        lineno++;
+        auto words = utils::split_words(utils::trim_comment(line));
+        if (words.empty()) continue;
+        if (words.size() != 2 || !utils::is_integer(words[0]) || !utils::is_integer(words[1])) {
+          msg = fmt::format("contact_registry read: {} line {}: expected two atom IDs, got '{}'",
+                            path, lineno, utils::trim(line));
+          break;
+        }
+        const tagint a = utils::tnumeric(FLERR, words[0], false, lmp);
+        const tagint b = utils::tnumeric(FLERR, words[1], false, lmp);
+        if (a <= 0 || b <= 0 || a > atom->map_tag_max || b > atom->map_tag_max || a == b) {
+          msg = fmt::format("contact_registry read: {} line {}: unknown or invalid atom IDs {} {} "
+                            "(atom IDs run from 1 to {})",
+                            path, lineno, a, b, atom->map_tag_max);
+          break;
+        }
+        pairs.push_back(a);
+        pairs.push_back(b);
+      }
+      fclose(fp);
+    }
+  }
+  int len = (int) msg.size();
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  if (len) {
+    msg.resize(len);
+    MPI_Bcast(&msg[0], len, MPI_CHAR, 0, world);
+    error->all(FLERR, msg);
+  }
+  bigint n = (bigint) pairs.size();
+  MPI_Bcast(&n, 1, MPI_LMP_BIGINT, 0, world);
+  pairs.resize(n);
+  if (n) MPI_Bcast(pairs.data(), (int) n, MPI_LMP_TAGINT, 0, world);
+
+  // every listed ID must exist (IDs may have gaps)
+  const int nlocal = atom->nlocal;
+  tagint *tag = atom->tag;
+  std::vector<int> found(n, 0), allfound(n, 0);
+  for (bigint p = 0; p < n; p++) {
+    const int m = atom->map(pairs[p]);
+    if (m >= 0 && m < nlocal && tag[m] == pairs[p]) found[p] = 1;
+  }
+  if (n) MPI_Allreduce(found.data(), allfound.data(), (int) n, MPI_INT, MPI_SUM, world);
+  for (bigint p = 0; p < n; p++)
+    if (allfound[p] == 0)
+      error->all(FLERR, "contact_registry read: {} pair {}: atom ID {} does not exist", path,
+                 p / 2 + 1, pairs[p]);
+
+  if (!append) records.clear_all();
+  for (bigint p = 0; p < n; p += 2) {
+    for (int s = 0; s < 2; s++) {
+      const int m = atom->map(pairs[p + s]);
+      if (m >= 0 && m < nlocal) add(m, pairs[p + 1 - s]);
+    }
+  }
+  update_exchange_size();
+  return n / 2;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixContactRegistry::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    int size = sizeof(double);
+    double flag = recording_ ? 1.0 : 0.0;
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(&flag, sizeof(double), 1, fp);
+  }
+}
+
+void FixContactRegistry::restart(char *buf)
+{
+  recording_ = ((double *) buf)[0] != 0.0;
+}
+
+void FixContactRegistry::grow_arrays(int nmax)
+{
+  records.grow(nmax);
+}
+
+void FixContactRegistry::copy_arrays(int i, int j, int)
+{
+  records.copy(i, j);
+}
+
+void FixContactRegistry::set_arrays(int i)
+{
+  records.clear(i);
+}
+
+int FixContactRegistry::pack_exchange(int i, double *buf)
+{
+  return records.pack(i, buf);
+}
+
+int FixContactRegistry::unpack_exchange(int nlocal, double *buf)
+{
+  const int n = records.unpack(nlocal, buf);
+  if (n > maxexchange) maxexchange = n;
+  return n;
+}
+
+int FixContactRegistry::pack_restart(int i, double *buf)
+{
+  return records.pack(i, buf);
+}
+
+void FixContactRegistry::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  records.unpack(nlocal, &extra[nlocal][m]);
+  if (records.packed_size(nlocal) > maxexchange) maxexchange = records.packed_size(nlocal);
+}
+
+int FixContactRegistry::size_restart(int i)
+{
+  return records.packed_size(i);
+}
+
+int FixContactRegistry::maxsize_restart()
+{
+  return records.max_packed_size(atom->nlocal);
+}
+
+double FixContactRegistry::memory_usage()
+{
+  return records.memory_usage();
+}

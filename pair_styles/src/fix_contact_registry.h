@@ -1,0 +1,68 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   tropdem — fix TROPDEM/REGISTRY: the persistent set of particle-ID pairs whose contacts follow
+   the coarse law (MODEL.md §6). Created by the pair style. Each owned atom keeps the IDs of its
+   registered partners (both atoms of a pair hold it), so the set follows the atoms through
+   migration and restart files with no global table.
+
+   Recording window: while `recording`, the pair registers every pair that touches. `freeze`
+   ends it and keeps the pairs whose gap is at most `margin` (infinite margin = every pair that
+   ever touched). A plain-text file round trip writes / reads "id1 id2" lines.
+------------------------------------------------------------------------- */
+#ifndef TROPDEM_FIX_CONTACT_REGISTRY_H
+#define TROPDEM_FIX_CONTACT_REGISTRY_H
+
+#include "fix.h"
+#include "per_atom_records.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class FixContactRegistry : public Fix {
+ public:
+  FixContactRegistry(class LAMMPS *, int, char **);
+  ~FixContactRegistry() override;
+  int setmask() override { return 0; }
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  double memory_usage() override;
+
+  bool recording() const { return recording_; }
+  void start_recording();
+  // end the window; returns the number of pairs dropped by the margin (global)
+  bigint freeze(double margin);
+  void clear();
+
+  // hot path: is the pair (owned atom i, partner ID t) registered?
+  bool contains(int i, tagint t) const { return records.find(i, t) >= 0; }
+  void add(int i, tagint t)
+  {
+    if (records.find(i, t) >= 0) return;
+    records.append(i, t);
+    if (records.packed_size(i) > maxexchange) maxexchange = records.packed_size(i);
+  }
+  bigint size() const;    // global number of registered pairs
+
+  void write_file(const std::string &path);
+  // returns the number of pairs read (global)
+  bigint read_file(const std::string &path, bool append);
+
+ private:
+  tropdem::PerAtomRecords records;
+  bool recording_;
+  void update_exchange_size();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

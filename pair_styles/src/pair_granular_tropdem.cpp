@@ -1,0 +1,467 @@
+/* ----------------------------------------------------------------------
+   tropdem — pair_style granular/tropdem, see pair_granular_tropdem.h and
+   doc/pair_granular_tropdem.md
+------------------------------------------------------------------------- */
+#include "pair_granular_tropdem.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_contact_memory.h"
+#include "fix_contact_registry.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace tropdem;
+
+static const char MEMORY_ID[] = "TROPDEM_MEMORY";
+static const char REGISTRY_ID[] = "TROPDEM_REGISTRY";
+
+// history slot: shear force (3), rolling moment (3), phase; the partner's copy of the two
+// vectors on i is the negated vector on j (F_j = -F_i, M_j = -M_i), the phase is shared
+static constexpr int SLOT_PHASE = HISTORY_SIZE;
+static constexpr int SLOT_SIZE = HISTORY_SIZE + 1;
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularTropdem::PairGranularTropdem(LAMMPS *lmp) :
+    Pair(lmp), phase_rule(RULE_REGISTRY), ntp1(0), rephase(false), cmem(nullptr), registry_(nullptr)
+{
+  single_enable = 1;
+  restartinfo = 1;
+  no_virial_fdotr_compute = 1;    // newton-off list: ev_tally splits ghost pairs
+  finitecutflag = 1;
+  centroidstressflag = CENTROID_SAME;
+  single_extra = NSINGLE;
+  svector = new double[NSINGLE];
+  for (int k = 0; k < N_COUNTS; k++) ncount[k] = 0;
+}
+
+PairGranularTropdem::~PairGranularTropdem()
+{
+  delete[] svector;
+  if (copymode) return;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+  if (modify->get_fix_by_id(MEMORY_ID)) modify->delete_fix(MEMORY_ID);
+  if (modify->get_fix_by_id(REGISTRY_ID)) modify->delete_fix(REGISTRY_ID);
+}
+
+void PairGranularTropdem::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  ntp1 = n;
+  memory->create(setflag, n, n, "pair:setflag");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n, n, "pair:cutsq");
+  params.assign((size_t) n * n, table2_defaults());
+  maxrad.assign(n, 0.0);
+}
+
+/* ----------------------------------------------------------------------
+   pair_style granular/tropdem [phase registry|coarse|fine]
+------------------------------------------------------------------------- */
+
+void PairGranularTropdem::settings(int narg, char **arg)
+{
+  int rule = RULE_REGISTRY;
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    if (strcmp(arg[iarg], "phase") != 0)
+      error->all(FLERR, "pair_style granular/tropdem: unknown keyword '{}' (expected 'phase')",
+                 arg[iarg]);
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "pair_style granular/tropdem: missing value after 'phase'");
+    if (strcmp(arg[iarg + 1], "registry") == 0)
+      rule = RULE_REGISTRY;
+    else if (strcmp(arg[iarg + 1], "coarse") == 0)
+      rule = RULE_COARSE;
+    else if (strcmp(arg[iarg + 1], "fine") == 0)
+      rule = RULE_FINE;
+    else
+      error->all(FLERR,
+                 "pair_style granular/tropdem: 'phase {}' is not one of registry, coarse, fine",
+                 arg[iarg + 1]);
+  }
+  if (rule != phase_rule) rephase = true;
+  phase_rule = rule;
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J [coarse keywords...] [fine keywords...]
+------------------------------------------------------------------------- */
+
+void PairGranularTropdem::coeff(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "pair_coeff granular/tropdem: expected 'pair_coeff I J ...'");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  ParamPair p = table2_defaults();
+  parse_param_blocks(lmp, "granular/tropdem", narg - 2, &arg[2], p);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = (jlo > i ? jlo : i); j <= jhi; j++) {
+      pp(i, j) = p;
+      pp(j, i) = p;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "pair_coeff granular/tropdem: no type pair matches");
+  rephase = true;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularTropdem::ensure_fixes()
+{
+  if (!cmem) {
+    cmem = dynamic_cast<FixContactMemory *>(modify->get_fix_by_id(MEMORY_ID));
+    if (!cmem)
+      cmem = dynamic_cast<FixContactMemory *>(
+          modify->add_fix(fmt::format("{} all TROPDEM/MEMORY {}", MEMORY_ID, SLOT_SIZE), 1));
+    std::vector<double> parity(SLOT_SIZE, -1.0);
+    parity[SLOT_PHASE] = 1.0;
+    cmem->set_parity(parity);
+  }
+  if (!registry_) {
+    registry_ = dynamic_cast<FixContactRegistry *>(modify->get_fix_by_id(REGISTRY_ID));
+    if (!registry_)
+      registry_ = dynamic_cast<FixContactRegistry *>(
+          modify->add_fix(fmt::format("{} all TROPDEM/REGISTRY", REGISTRY_ID), 1));
+  }
+}
+
+FixContactRegistry *PairGranularTropdem::registry()
+{
+  ensure_fixes();
+  return registry_;
+}
+
+void PairGranularTropdem::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "Pair granular/tropdem requires atom_style sphere (per-atom radius, rmass, "
+               "omega, torque)");
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "Pair granular/tropdem requires ghost velocities: use 'comm_modify vel yes'");
+  if (!atom->tag_enable) error->all(FLERR, "Pair granular/tropdem requires atom IDs");
+  if (atom->map_style == Atom::MAP_NONE)
+    error->all(FLERR, "Pair granular/tropdem requires an atom map (atom_modify map yes)");
+
+  // half list with newton off: every pair with an owned atom is in that atom's own list, so
+  // each contact's history lives on the rank that owns it (see fix_contact_memory.h)
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
+
+  ensure_fixes();
+
+  // largest radius per type sets the type-pair cutoffs (ghost communication)
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->radius[i] > local[atom->type[i]]) local[atom->type[i]] = atom->radius[i];
+  MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+
+  double range = 0.0;
+  reach_tab.assign((size_t) (ntypes + 1) * (ntypes + 1), 0.0);
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = 1; j <= ntypes; j++) {
+      if (!setflag[i < j ? i : j][i < j ? j : i]) continue;
+      reach_tab[(size_t) i * (ntypes + 1) + j] = reach(i, j);
+      if (reach(i, j) > range) range = reach(i, j);
+    }
+  cmem->set_range(range);
+}
+
+void PairGranularTropdem::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+  cmem->set_list(ptr);
+}
+
+double PairGranularTropdem::reach(int itype, int jtype) const
+{
+  const ParamPair &p = pp(itype, jtype);
+  if (registry_ && registry_->recording()) return p.coarse.range();
+  switch (phase_rule) {
+    case RULE_COARSE:
+      return p.coarse.range();
+    case RULE_FINE:
+      return p.fine.range();
+    default:
+      return p.range();
+  }
+}
+
+double PairGranularTropdem::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) error->all(FLERR, "All pair coeffs are not set (pair_coeff {} {})", i, j);
+  return maxrad[i] + maxrad[j] + reach_of(i, j);
+}
+
+int PairGranularTropdem::decide_phase(int i, tagint jtag) const
+{
+  if (registry_->recording()) return PHASE_COARSE;    // the paper relaxes a cohesionless packing
+  switch (phase_rule) {
+    case RULE_COARSE:
+      return PHASE_COARSE;
+    case RULE_FINE:
+      return PHASE_FINE;
+    default:
+      return registry_->contains(i, jtag) ? PHASE_COARSE : PHASE_FINE;
+  }
+}
+
+void PairGranularTropdem::fill_state(int i, int j, double r, const double *del,
+                                     PairState &s) const
+{
+  double **v = atom->v, **omega = atom->omega;
+  const double *rmass = atom->rmass;
+  const double rinv = 1.0 / r;
+  for (int k = 0; k < 3; k++) {
+    s.n[k] = del[k] * rinv;
+    s.vi[k] = v[i][k];
+    s.vj[k] = v[j][k];
+    s.wi[k] = omega[i][k];
+    s.wj[k] = omega[j][k];
+  }
+  s.dist = r;
+  s.ri = atom->radius[i];
+  s.rj = atom->radius[j];
+  s.meff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularTropdem::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **x = atom->x, **f = atom->f, **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const bool advance = !update->setupflag;
+  const bool recording = registry_->recording();
+  const bool redo = rephase;
+
+  if (!cmem->slots_valid())
+    error->one(FLERR, "Pair granular/tropdem: contact memory is out of step with the neighbor list");
+
+  for (int k = 0; k < N_COUNTS; k++) ncount[k] = 0;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double radi = radius[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      double *h = cmem->slot(i, jj);
+
+      // del from i to j
+      const double del[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+      const double lim = radi + radius[j] + reach_of(itype, jtype);
+      if (rsq >= lim * lim) {
+        if (h[SLOT_PHASE] != 0.0) std::memset(h, 0, SLOT_SIZE * sizeof(double));
+        continue;
+      }
+
+      int phase = (int) h[SLOT_PHASE];
+      if (phase == PHASE_NONE || redo) {
+        phase = decide_phase(i, tag[j]);
+        h[SLOT_PHASE] = phase;
+      }
+
+      const double r = sqrt(rsq);
+      PairState s;
+      fill_state(i, j, r, del, s);
+      ContactHistory *hist = reinterpret_cast<ContactHistory *>(h);
+      const ContactResult res = contact_step(pp(itype, jtype).of(phase), s, *hist, dt, advance);
+
+      if (recording && res.gap < 0.0) {
+        registry_->add(i, tag[j]);
+        if (j < nlocal) registry_->add(j, tag[i]);
+      }
+      if (!res.interacting) continue;
+
+      if (j < nlocal || tag[i] < tag[j]) {
+        if (res.gap < 0.0)
+          ncount[phase == PHASE_COARSE ? N_COARSE : N_FINE]++;
+        else
+          ncount[N_FINE_GAP]++;
+      }
+
+      for (int k = 0; k < 3; k++) {
+        f[i][k] += res.force[k];
+        torque[i][k] += res.torque_i[k];
+      }
+      if (j < nlocal) {
+        for (int k = 0; k < 3; k++) {
+          f[j][k] -= res.force[k];
+          torque[j][k] += res.torque_j[k];
+        }
+      }
+      // LAMMPS convention: del = x_i - x_j, force on i; newton off splits ghost pairs
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, res.force[0], res.force[1], res.force[2], -del[0],
+                     -del[1], -del[2]);
+    }
+  }
+  rephase = false;
+}
+
+/* ----------------------------------------------------------------------
+   single(): the state of the pair as the last step left it (history is not changed).
+   svector: phase gap fn fa ftx fty ftz ft mrx mry mrz mr slide rslip fx fy fz dx dy dz
+   (f = total force on i, d = x_i - x_j); fforce = central part of the force on i / r.
+------------------------------------------------------------------------- */
+
+double PairGranularTropdem::single(int i, int j, int itype, int jtype, double rsq, double,
+                                   double, double &fforce)
+{
+  fforce = 0.0;
+  for (int k = 0; k < NSINGLE; k++) svector[k] = 0.0;
+  double **x = atom->x;
+  const double lim = atom->radius[i] + atom->radius[j] + reach_of(itype, jtype);
+  if (rsq >= lim * lim) return 0.0;
+
+  ensure_fixes();
+  bool flip = false;
+  const double *h = cmem->find_slot(i, j, flip);
+  ContactHistory hist;
+  int phase = PHASE_NONE;
+  if (h) {
+    for (int k = 0; k < 3; k++) {
+      hist.fs[k] = flip ? -h[k] : h[k];
+      hist.mr[k] = flip ? -h[3 + k] : h[3 + k];
+    }
+    phase = (int) h[SLOT_PHASE];
+  } else
+    clear_history(hist);
+  if (phase == PHASE_NONE) phase = decide_phase(i, atom->tag[j]);
+
+  const double del[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+  const double r = sqrt(rsq);
+  PairState s;
+  fill_state(i, j, r, del, s);
+  const ContactResult res = contact_step(pp(itype, jtype).of(phase), s, hist, update->dt, false);
+  if (!res.interacting) return 0.0;
+
+  svector[0] = phase;
+  svector[1] = res.gap;
+  svector[2] = res.fn;
+  svector[3] = res.fa;
+  for (int k = 0; k < 3; k++) {
+    svector[4 + k] = res.fs[k];
+    svector[8 + k] = res.mr[k];
+    svector[14 + k] = res.force[k];
+    svector[17 + k] = -del[k];
+  }
+  svector[7] = len3(res.fs);
+  svector[11] = len3(res.mr);
+  svector[12] = res.sliding ? 1.0 : 0.0;
+  svector[13] = res.rolling_slip ? 1.0 : 0.0;
+  fforce = -dot3(res.force, s.n) / r;
+  return 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   restart: rule and the parameter sets of every type pair
+------------------------------------------------------------------------- */
+
+static constexpr int NPARAM = 8;
+static void params_to_array(const LawParams &p, double *a)
+{
+  const double v[NPARAM] = {p.emod, p.kratio, p.mu, p.mur, p.f0, p.d0, p.betan, p.betas};
+  for (int k = 0; k < NPARAM; k++) a[k] = v[k];
+}
+static void array_to_params(const double *a, LawParams &p)
+{
+  p.emod = a[0];
+  p.kratio = a[1];
+  p.mu = a[2];
+  p.mur = a[3];
+  p.f0 = a[4];
+  p.d0 = a[5];
+  p.betan = a[6];
+  p.betas = a[7];
+}
+
+void PairGranularTropdem::write_restart_settings(FILE *fp)
+{
+  fwrite(&phase_rule, sizeof(int), 1, fp);
+}
+
+void PairGranularTropdem::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &phase_rule, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&phase_rule, 1, MPI_INT, 0, world);
+}
+
+void PairGranularTropdem::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        double a[2 * NPARAM];
+        params_to_array(pp(i, j).coarse, a);
+        params_to_array(pp(i, j).fine, a + NPARAM);
+        fwrite(a, sizeof(double), 2 * NPARAM, fp);
+      }
+    }
+}
+
+void PairGranularTropdem::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        double a[2 * NPARAM];
+        if (me == 0) utils::sfread(FLERR, a, sizeof(double), 2 * NPARAM, fp, nullptr, error);
+        MPI_Bcast(a, 2 * NPARAM, MPI_DOUBLE, 0, world);
+        array_to_params(a, pp(i, j).coarse);
+        array_to_params(a + NPARAM, pp(i, j).fine);
+        pp(j, i) = pp(i, j);
+      }
+    }
+}
+
+double PairGranularTropdem::memory_usage()
+{
+  return (double) params.size() * sizeof(ParamPair);
+}

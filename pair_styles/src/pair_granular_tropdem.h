@@ -1,0 +1,82 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   tropdem — pair_style granular/tropdem: two contact laws for one packing (MODEL.md §2–6).
+   A contact follows the coarse law (PFC rrlinear) or the fine law (PFC arrlinear: the same
+   with its own parameters plus a linear attraction out to D0), chosen by the phase rule:
+   all coarse, all fine, or by the contact registry (registered pairs coarse, others fine).
+   The phase of a contact is decided when the pair comes within interaction range and kept
+   in its history. Thin: geometry in, tropdem::contact_step, forces out.
+------------------------------------------------------------------------- */
+#ifndef TROPDEM_PAIR_GRANULAR_TROPDEM_H
+#define TROPDEM_PAIR_GRANULAR_TROPDEM_H
+
+#include "contact_params.h"
+#include "pair.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairGranularTropdem : public Pair {
+ public:
+  enum Rule { RULE_REGISTRY = 0, RULE_COARSE = 1, RULE_FINE = 2 };
+  enum Count { N_COARSE = 0, N_FINE = 1, N_FINE_GAP = 2, N_COUNTS = 3 };
+  static constexpr int NSINGLE = 20;    // extra values of single()
+
+  PairGranularTropdem(class LAMMPS *);
+  ~PairGranularTropdem() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  void init_list(int, class NeighList *) override;
+  double init_one(int, int) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double memory_usage() override;
+
+  // for the registry command and the phases compute
+  class FixContactRegistry *registry();
+  class FixContactMemory *contact_memory() { return cmem; }
+  void request_rephase() { rephase = true; }
+  // contacts of the last force evaluation on this rank, each pair counted once
+  const bigint *counts() const { return ncount; }
+  int rule() const { return phase_rule; }
+
+ private:
+  int phase_rule;
+  int ntp1;    // ntypes + 1 (stride of the type-pair tables)
+  bool rephase;    // re-decide the phase of every stored contact at the next evaluation
+  std::vector<tropdem::ParamPair> params;    // (ntypes+1)^2, by type pair
+  std::vector<double> maxrad;                // per type
+  std::vector<double> reach_tab;             // reach() per type pair, set in init_style
+  class FixContactMemory *cmem;
+  class FixContactRegistry *registry_;
+  bigint ncount[N_COUNTS];
+
+  void allocate();
+  void ensure_fixes();
+  const tropdem::ParamPair &pp(int itype, int jtype) const
+  {
+    return params[(size_t) itype * ntp1 + jtype];
+  }
+  tropdem::ParamPair &pp(int itype, int jtype)
+  {
+    return params[(size_t) itype * ntp1 + jtype];
+  }
+  // interaction range beyond contact that the current rule can use for this type pair
+  double reach(int itype, int jtype) const;
+  double reach_of(int itype, int jtype) const
+  {
+    return reach_tab[(size_t) itype * ntp1 + jtype];
+  }
+  int decide_phase(int i, tagint jtag) const;
+  void fill_state(int i, int j, double r, const double *del, tropdem::PairState &s) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

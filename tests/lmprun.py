@@ -1,0 +1,100 @@
+"""Run LAMMPS inputs with the project's ``lmp`` and read what they write (test helpers)."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+BIN = Path(sys.executable).parent
+LMP = BIN / "lmp"
+MPIRUN = BIN / "mpirun"
+
+
+class LammpsFailed(AssertionError):
+    """LAMMPS exited non-zero; the message carries its ERROR line and the output tail."""
+
+
+def run_lmp(script: str, cwd: Path, nprocs: int = 1, variables: dict | None = None,
+            check: bool = True, timeout: float = 600, name: str = "in.test") -> subprocess.CompletedProcess:
+    """Write ``script`` to ``cwd/name`` and run it on ``nprocs`` MPI ranks.
+
+    Returns the completed process (stdout and stderr merged in ``stdout``). With ``check``,
+    a non-zero exit raises :class:`LammpsFailed` quoting the ERROR line.
+    """
+    cwd = Path(cwd)
+    cwd.mkdir(parents=True, exist_ok=True)
+    (cwd / name).write_text(script)
+    cmd = [str(LMP), "-in", name, "-log", "log.lammps", "-nocite"]
+    for k, v in (variables or {}).items():
+        cmd += ["-var", str(k), str(v)]
+    if nprocs > 1:
+        cmd = [str(MPIRUN), "-np", str(nprocs)] + cmd
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    proc = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=timeout, env=env)
+    if check and proc.returncode != 0:
+        errors = [ln for ln in proc.stdout.splitlines() if "ERROR" in ln]
+        raise LammpsFailed(f"lmp exited {proc.returncode}: {errors[:3]}\n{proc.stdout[-3000:]}")
+    return proc
+
+
+def error_line(proc: subprocess.CompletedProcess) -> str:
+    """The first ``ERROR`` line LAMMPS printed ('' if none)."""
+    for ln in proc.stdout.splitlines():
+        if "ERROR" in ln:
+            return ln
+    return ""
+
+
+def read_local_dump(path: Path) -> list[tuple[int, dict[str, np.ndarray]]]:
+    """All frames of a LAMMPS ``dump local`` text file: [(timestep, {column: values})]."""
+    frames = []
+    lines = Path(path).read_text().splitlines()
+    k = 0
+    while k < len(lines):
+        assert lines[k].startswith("ITEM: TIMESTEP"), f"{path}: line {k + 1}: {lines[k]!r}"
+        step = int(lines[k + 1])
+        n = int(lines[k + 3])
+        # skip the box lines
+        k += 4
+        while not lines[k].startswith("ITEM: ENTRIES"):
+            k += 1
+        names = lines[k].split()[2:]
+        rows = [ln.split() for ln in lines[k + 1:k + 1 + n]]
+        data = np.array(rows, dtype=float).reshape(n, len(names))
+        frames.append((step, {c: data[:, m] for m, c in enumerate(names)}))
+        k += 1 + n
+    return frames
+
+
+def read_atom_dump(path: Path) -> list[tuple[int, dict[str, np.ndarray]]]:
+    """All frames of a ``dump custom`` text file, rows sorted by atom id."""
+    frames = []
+    lines = Path(path).read_text().splitlines()
+    k = 0
+    while k < len(lines):
+        step = int(lines[k + 1])
+        n = int(lines[k + 3])
+        k += 4
+        while not lines[k].startswith("ITEM: ATOMS"):
+            k += 1
+        names = lines[k].split()[2:]
+        data = np.array([ln.split() for ln in lines[k + 1:k + 1 + n]], dtype=float).reshape(n, len(names))
+        order = np.argsort(data[:, names.index("id")]) if "id" in names else slice(None)
+        data = data[order]
+        frames.append((step, {c: data[:, m] for m, c in enumerate(names)}))
+        k += 1 + n
+    return frames
+
+
+def thermo_table(proc_or_log, columns: list[str] | None = None) -> dict[str, np.ndarray]:
+    """Thermo output of the last run section of a LAMMPS log (via lammps.formats.LogFile)."""
+    from lammps.formats import LogFile
+
+    path = proc_or_log
+    log = LogFile(str(path))
+    run = log.runs[-1]
+    return {k: np.asarray(v, dtype=float) for k, v in run.items() if columns is None or k in columns}

@@ -1,0 +1,26 @@
+"""The wheel's lmp must really load the plugin: a failed load only prints a line and exits 0."""
+from lmprun import run_lmp
+
+
+def test_styles_are_registered(tmp_path):
+    proc = run_lmp("plugin list\n", tmp_path)
+    out = proc.stdout
+    for style in ("pair style plugin granular/tropdem",
+                  "compute style plugin contact/phases",
+                  "command style plugin contact_registry",
+                  "fix style plugin TROPDEM/MEMORY",
+                  "fix style plugin TROPDEM/REGISTRY"):
+        assert style in out, f"{style!r} missing from 'plugin list':\n{out}"
+
+
+def test_pair_style_is_usable(tmp_path):
+    proc = run_lmp("""
+units si
+atom_style sphere
+region box block -1 1 -1 1 -1 1
+create_box 1 box
+pair_style granular/tropdem
+pair_coeff * *
+info styles pair
+""", tmp_path)
+    assert "granular/tropdem" in proc.stdout
