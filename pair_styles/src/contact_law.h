@@ -19,7 +19,8 @@
      shear history  = tangential spring force on i        (odd under i <-> j)
      rolling history = rolling moment on i                (odd under i <-> j: M_j = -M_i)
    The lever from a centre to the contact point is R - delta/2 (contact point midway in the
-   overlap, as PFC); relative velocities and shear torques both use it.
+   overlap, as PFC); relative velocities and shear torques both use it (PairState::radius_lever
+   switches the velocity lever to R, as LAMMPS' pair granular has it).
    No LAMMPS types, no I/O: the pair style, single() and the unit tests share these formulas.
 ------------------------------------------------------------------------- */
 #ifndef TROPDEM_CONTACT_LAW_H
@@ -60,6 +61,9 @@ struct PairState {
   double vi[3], vj[3];    // m/s, centre velocities
   double wi[3], wj[3];    // rad/s, angular velocities
   double meff;        // kg, m_i m_j / (m_i + m_j) (only used by dashpots)
+  // relative velocity from the full radii instead of the contact-point levers, as LAMMPS'
+  // pair granular does (its shear torque still uses R - delta/2)
+  bool radius_lever = false;
 };
 
 // Everything a step of the law produces (also what single() reports).
@@ -154,10 +158,11 @@ inline ContactResult contact_step(const LawParams &p, const PairState &s, Contac
   out.fn = kn * delta;
 
   // velocity of j relative to i at the contact point
+  const double li = s.radius_lever ? s.ri : ai, lj = s.radius_lever ? s.rj : aj;
   double wxn_i[3], wxn_j[3], vrel[3];
   cross3(s.wi, n, wxn_i);
   cross3(s.wj, n, wxn_j);
-  for (int k = 0; k < 3; k++) vrel[k] = (s.vj[k] - aj * wxn_j[k]) - (s.vi[k] + ai * wxn_i[k]);
+  for (int k = 0; k < 3; k++) vrel[k] = (s.vj[k] - lj * wxn_j[k]) - (s.vi[k] + li * wxn_i[k]);
   const double vn = dot3(vrel, n);    // > 0: separating
   double vt[3];
   for (int k = 0; k < 3; k++) vt[k] = vrel[k] - vn * n[k];

@@ -34,7 +34,7 @@ static constexpr int SLOT_SIZE = HISTORY_SIZE + 1;
 /* ---------------------------------------------------------------------- */
 
 PairGranularTropdem::PairGranularTropdem(LAMMPS *lmp) :
-    Pair(lmp), phase_rule(RULE_REGISTRY), ntp1(0), rephase(false), cmem(nullptr), registry_(nullptr)
+    Pair(lmp), phase_rule(RULE_REGISTRY), ntp1(0), radius_lever(false), rephase(false), cmem(nullptr), registry_(nullptr)
 {
   single_enable = 1;
   restartinfo = 1;
@@ -72,19 +72,32 @@ void PairGranularTropdem::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style granular/tropdem [phase registry|coarse|fine]
+   pair_style granular/tropdem [phase registry|coarse|fine] [kinematics pfc|granular]
 ------------------------------------------------------------------------- */
 
 void PairGranularTropdem::settings(int narg, char **arg)
 {
   int rule = RULE_REGISTRY;
+  radius_lever = false;
   for (int iarg = 0; iarg < narg; iarg += 2) {
-    if (strcmp(arg[iarg], "phase") != 0)
-      error->all(FLERR, "pair_style granular/tropdem: unknown keyword '{}' (expected 'phase')",
+    const bool phase = strcmp(arg[iarg], "phase") == 0;
+    if (!phase && strcmp(arg[iarg], "kinematics") != 0)
+      error->all(FLERR,
+                 "pair_style granular/tropdem: unknown keyword '{}' (expected 'phase' or "
+                 "'kinematics')",
                  arg[iarg]);
     if (iarg + 1 >= narg)
-      error->all(FLERR, "pair_style granular/tropdem: missing value after 'phase'");
-    if (strcmp(arg[iarg + 1], "registry") == 0)
+      error->all(FLERR, "pair_style granular/tropdem: missing value after '{}'", arg[iarg]);
+    if (!phase) {
+      if (strcmp(arg[iarg + 1], "pfc") == 0)
+        radius_lever = false;
+      else if (strcmp(arg[iarg + 1], "granular") == 0)
+        radius_lever = true;
+      else
+        error->all(FLERR,
+                   "pair_style granular/tropdem: 'kinematics {}' is not one of pfc, granular",
+                   arg[iarg + 1]);
+    } else if (strcmp(arg[iarg + 1], "registry") == 0)
       rule = RULE_REGISTRY;
     else if (strcmp(arg[iarg + 1], "coarse") == 0)
       rule = RULE_COARSE;
@@ -245,6 +258,7 @@ void PairGranularTropdem::fill_state(int i, int j, double r, const double *del,
   s.ri = atom->radius[i];
   s.rj = atom->radius[j];
   s.meff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+  s.radius_lever = radius_lever;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -417,13 +431,17 @@ static void array_to_params(const double *a, LawParams &p)
 
 void PairGranularTropdem::write_restart_settings(FILE *fp)
 {
-  fwrite(&phase_rule, sizeof(int), 1, fp);
+  const int settings[2] = {phase_rule, radius_lever ? 1 : 0};
+  fwrite(settings, sizeof(int), 2, fp);
 }
 
 void PairGranularTropdem::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &phase_rule, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&phase_rule, 1, MPI_INT, 0, world);
+  int settings[2] = {0, 0};
+  if (comm->me == 0) utils::sfread(FLERR, settings, sizeof(int), 2, fp, nullptr, error);
+  MPI_Bcast(settings, 2, MPI_INT, 0, world);
+  phase_rule = settings[0];
+  radius_lever = settings[1] != 0;
 }
 
 void PairGranularTropdem::write_restart(FILE *fp)

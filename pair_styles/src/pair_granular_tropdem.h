@@ -49,6 +49,7 @@ class PairGranularTropdem : public Pair {
  private:
   int phase_rule;
   int ntp1;    // ntypes + 1 (stride of the type-pair tables)
+  bool radius_lever;    // kinematics granular: relative velocity from full radii
   bool rephase;    // re-decide the phase of every stored contact at the next evaluation
   std::vector<tropdem::ParamPair> params;    // (ntypes+1)^2, by type pair
   std::vector<double> maxrad;                // per type
