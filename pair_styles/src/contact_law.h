@@ -52,6 +52,7 @@ struct ContactHistory {
   double mr[3];    // N m, rolling moment on i
 };
 constexpr int HISTORY_SIZE = 6;    // doubles of ContactHistory
+constexpr double CAP_TOL = 1e-12;  // relative tolerance of the slip flags
 
 // Geometry and kinematics of a pair at the current step.
 struct PairState {
@@ -177,8 +178,9 @@ inline ContactResult contact_step(const LawParams &p, const PairState &s, Contac
   if (fsmag > fscap) {
     const double r = (fsmag > 0.0) ? fscap / fsmag : 0.0;
     for (int k = 0; k < 3; k++) fs[k] *= r;
-    out.sliding = true;
   }
+  // at the cap (a spring stored at the cap is still sliding when read back without advance)
+  out.sliding = fsmag > 0.0 && fsmag >= fscap * (1.0 - CAP_TOL);
 
   // rolling: bend part of the relative rotation of j with respect to i (no twist)
   const double rm = s.ri * s.rj / (s.ri + s.rj);
@@ -195,8 +197,8 @@ inline ContactResult contact_step(const LawParams &p, const PairState &s, Contac
   if (mrmag > mrcap) {
     const double r = (mrmag > 0.0) ? mrcap / mrmag : 0.0;
     for (int k = 0; k < 3; k++) mr[k] *= r;
-    out.rolling_slip = true;
   }
+  out.rolling_slip = mrmag > 0.0 && mrmag >= mrcap * (1.0 - CAP_TOL);
 
   if (advance) {
     for (int k = 0; k < 3; k++) {

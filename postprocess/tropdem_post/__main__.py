@@ -1,0 +1,4 @@
+"""``python -m tropdem_post`` runs the CLI."""
+from .cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,237 @@
+"""One row per frame: the quantities of each frame, joined with the thermo output, plus the
+lab-test columns that need the whole series (strains, Δu, cycles). SI units throughout."""
+from __future__ import annotations
+
+import importlib.util
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable, Iterator, Literal
+
+import numpy as np
+import pandas as pd
+
+from . import labtest
+from .atomic import atomic_output
+from .contacts import ContactFrame
+from .coordination import contact_counts, coordination
+from .errors import InputError
+from .fabric import anisotropy, contact_fabric
+from .forces import normal_force_stats, strong_mask
+from .pairing import paired_frames
+from .particles import ParticleFrame
+from .stress import invariants, stress_from_contacts
+
+SUFFIX = {"all": "", "coarse": "_coarse", "fine": "_fine"}
+COMPONENTS = {"xx": (0, 0), "yy": (1, 1), "zz": (2, 2), "xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
+LEADING = ("frame", "step", "ea", "ev", "volume", "e", "p", "q", "du", "n_cycles", "cycle")
+Frame = tuple[ParticleFrame | None, ContactFrame | None]
+
+
+@dataclass(frozen=True)
+class TableOptions:
+    """Where the lab-test columns come from and which test the run is.
+
+    volume_from: cell volume from the thermo ``volume`` column or the dump box ("auto":
+    thermo when it has the column). stress_from: p, q from the contacts (Love–Weber) or the
+    thermo ``sxx syy szz`` (else ``p q``) columns ("auto": contacts when given).
+    test: "undrained" adds Δu, "cyclic" adds Δu and the cycle count; cycle_period (timesteps)
+    or cycle_amplitude (strain) fix the count instead of estimating it from the reversals.
+    """
+
+    volume_from: Literal["auto", "thermo", "box"] = "auto"
+    stress_from: Literal["auto", "contacts", "thermo"] = "auto"
+    test: Literal["drained", "undrained", "cyclic"] = "drained"
+    cycle_period: float | None = None
+    cycle_amplitude: float | None = None
+
+
+def frame_stream(particles: Iterable[ParticleFrame] | None,
+                 contacts: Iterable[ContactFrame] | None) -> Iterator[Frame]:
+    """(particles, contacts) per frame; either dump may be absent (None in its place)."""
+    if particles is not None and contacts is not None:
+        yield from paired_frames(particles, contacts)
+    elif particles is not None:
+        yield from ((p, None) for p in particles)
+    elif contacts is not None:
+        yield from ((None, c) for c in contacts)
+
+
+def particle_row(particles: ParticleFrame) -> dict[str, float]:
+    """Particle count, solid volume Σ 4/3 π R³ (m³) and the dump box (m, m³)."""
+    row: dict[str, float] = {"n_particles": len(particles.ids), "solid_volume": particles.solid_volume}
+    if particles.box is not None:
+        row.update(zip(("box_lx", "box_ly", "box_lz"), particles.box.lengths.tolist()))
+        row["box_volume"] = particles.box.volume
+    return row
+
+
+def contact_row(contacts: ContactFrame, volume: float) -> dict[str, float]:
+    """Counts, Love–Weber stress (symmetric part, Pa) with p, q, q_axi, principal values, fabric
+    and anisotropies (plain and fn-weighted), fn statistics (N): all phases, then each phase
+    (suffix _coarse / _fine); strong/weak-network anisotropy over all phases."""
+    row: dict[str, float] = dict(contact_counts(contacts))
+    for phase, sfx in SUFFIX.items():
+        sub = contacts.of_phase(phase)
+        sigma = stress_from_contacts(sub, volume)
+        sym = 0.5 * (sigma + sigma.T)
+        row.update({f"lw_s{c}{sfx}": float(sym[ij]) for c, ij in COMPONENTS.items()})
+        row.update({f"lw_{k}{sfx}": v for k, v in invariants(sigma).items()})
+        fab = contact_fabric(sub)
+        row.update({f"F_{c}{sfx}": float(fab[ij]) for c, ij in COMPONENTS.items()})
+        row[f"A{sfx}"] = anisotropy(fab)
+        row[f"A_fn{sfx}"] = anisotropy(contact_fabric(sub, weighted=True))
+        row.update({f"{k}{sfx}": v for k, v in normal_force_stats(sub).items()})
+    strong = strong_mask(contacts)
+    row["n_strong"] = int(np.count_nonzero(strong))
+    row["A_strong"] = anisotropy(contact_fabric(contacts.select(strong)))
+    row["A_weak"] = anisotropy(contact_fabric(contacts.select(contacts.touching & ~strong)))
+    return row
+
+
+def frame_row(particles: ParticleFrame | None, contacts: ContactFrame | None,
+              volume: float, frame: int = 0) -> dict[str, float]:
+    """Every per-frame quantity available from the frames given; ``volume`` in m³, ``frame``
+    the frame's number in the run."""
+    head = particles if particles is not None else contacts
+    row: dict[str, float] = {"frame": frame, "step": head.timestep, "volume": volume}
+    if particles is not None:
+        row.update(particle_row(particles))
+    if contacts is not None:
+        row.update(contact_row(contacts, volume))
+        if particles is None and contacts.box is not None:
+            row.update(zip(("box_lx", "box_ly", "box_lz"), contacts.box.lengths.tolist()))
+            row["box_volume"] = contacts.box.volume
+    if particles is not None and contacts is not None:
+        row.update(coordination(particles.ids, contacts))
+    return row
+
+
+def build_table(frames: Iterable[Frame], thermo: pd.DataFrame | None = None,
+                options: TableOptions = TableOptions()) -> pd.DataFrame:
+    """The run's table: a row per frame of ``frames`` (or per thermo row when there are no
+    frames), thermo columns joined by step with a ``th_`` prefix, then the lab-test columns."""
+    thermo_cols = None if thermo is None else thermo.rename(
+        columns=lambda c: c if c == "step" else f"th_{c}")
+    volume_of = _volume_source(thermo, options)
+    rows = [frame_row(p, c, volume_of(p, c), k) for k, (p, c) in enumerate(frames)]
+    if rows:
+        df = pd.DataFrame(rows)
+        if thermo_cols is not None:
+            _unique_steps(thermo)
+            df = df.merge(thermo_cols, on="step", how="left", validate="many_to_one")
+    elif thermo_cols is not None:
+        df = thermo_cols.copy()
+        df["volume"] = df["th_volume"] if "th_volume" in df else np.nan
+    else:
+        raise InputError(None, "nothing to tabulate: give a particle dump, a contact dump or thermo")
+    _lab_columns(df, options, has_contacts=any(c.startswith("lw_") for c in df.columns),
+                 source=None if thermo is None else thermo.attrs.get("source"))
+    lead = [c for c in LEADING if c in df.columns]
+    return df[lead + [c for c in df.columns if c not in lead]]
+
+
+def _volume_source(thermo: pd.DataFrame | None, options: TableOptions
+                   ) -> Callable[[ParticleFrame | None, ContactFrame | None], float]:
+    use_thermo = options.volume_from == "thermo" or (
+        options.volume_from == "auto" and thermo is not None and "volume" in thermo.columns)
+    if use_thermo:
+        if thermo is None or "volume" not in thermo.columns:
+            raise InputError(None if thermo is None else thermo.attrs.get("source"),
+                             "no thermo 'volume' column for --volume-from thermo")
+        _unique_steps(thermo)
+        by_step = dict(zip(thermo["step"].tolist(), thermo["volume"].tolist()))
+
+    def volume(p: ParticleFrame | None, c: ContactFrame | None) -> float:
+        head = p if p is not None else c
+        if use_thermo:
+            if head.timestep not in by_step:
+                raise InputError(head.path, f"the thermo output has no row for timestep "
+                                 f"{head.timestep} (or use --volume-from box)",
+                                 frame=head.index, line=head.line + 1)
+            return float(by_step[head.timestep])
+        if head.box is None:
+            raise InputError(head.path, "frame has no BOX BOUNDS to take the volume from",
+                             frame=head.index, line=head.line)
+        return head.box.volume
+    return volume
+
+
+def _unique_steps(thermo: pd.DataFrame) -> None:
+    dup = thermo["step"][thermo["step"].duplicated()]
+    if not dup.empty:
+        raise InputError(thermo.attrs.get("source"), f"step {dup.iloc[0]} appears twice in the "
+                         "thermo output (reset_timestep?): frames cannot be matched to it")
+
+
+def _lab_columns(df: pd.DataFrame, options: TableOptions, has_contacts: bool,
+                 source: str | None) -> None:
+    """Add ea, ev, e, p, q (and du, n_cycles, cycle) in place, from the chosen sources."""
+    if "box_lz" in df and df["volume"].notna().all():
+        ea_box, ev_box = labtest.strains_from_box(df["box_lz"], df["volume"])
+    else:
+        ea_box = ev_box = np.nan
+    df["ea"] = df["th_ea"] if "th_ea" in df else ea_box
+    df["ev"] = df["th_ev"] if "th_ev" in df else ev_box
+    if "solid_volume" in df:
+        df["e"] = labtest.void_ratio(df["volume"], df["solid_volume"])
+    else:
+        df["e"] = df["th_e"] if "th_e" in df else np.nan
+    stress_from = options.stress_from
+    if stress_from == "auto":
+        stress_from = "contacts" if has_contacts else "thermo"
+    if stress_from == "contacts":
+        if not has_contacts:
+            raise InputError(None, "--stress-from contacts needs a contact dump")
+        df["p"], df["q"] = df["lw_p"], df["lw_q_axi"]
+    elif {"th_sxx", "th_syy", "th_szz"} <= set(df.columns):
+        df["p"] = (df["th_sxx"] + df["th_syy"] + df["th_szz"]) / 3.0
+        df["q"] = df["th_szz"] - 0.5 * (df["th_sxx"] + df["th_syy"])
+    elif {"th_p", "th_q"} <= set(df.columns):
+        df["p"], df["q"] = df["th_p"], df["th_q"]
+    elif options.stress_from == "thermo":
+        raise InputError(source, "no thermo columns 'sxx syy szz' or 'p q' for --stress-from thermo")
+    else:
+        df["p"] = df["q"] = np.nan
+    if options.test in ("undrained", "cyclic"):
+        df["du"] = labtest.excess_pore_pressure(df["p"], df["q"])
+    if options.test == "cyclic":
+        if options.cycle_period:
+            n = labtest.cycle_count_from_period(df["step"], options.cycle_period)
+        else:
+            n = labtest.cycle_count(df["ea"], options.cycle_amplitude)
+        df["n_cycles"], df["cycle"] = n, labtest.cycle_index(n)
+
+
+def write_table(df: pd.DataFrame, path: str | os.PathLike[str]) -> list[Path]:
+    """Write CSV at ``path`` and, when pyarrow is importable, a Parquet copy beside it (a
+    ``.parquet`` path writes Parquet only). Each file appears only once complete."""
+    path = Path(path)
+    parquet = importlib.util.find_spec("pyarrow") is not None
+    targets = [path]
+    if path.suffix != ".parquet" and parquet:
+        targets.append(path.with_suffix(".parquet"))
+    for target in targets:
+        if target.suffix == ".parquet" and not parquet:
+            raise InputError(target, "writing Parquet needs pyarrow, which is not installed")
+        with atomic_output(target) as tmp:
+            if target.suffix == ".parquet":
+                df.to_parquet(tmp, index=False)
+            else:
+                df.to_csv(tmp, index=False)
+    return targets
+
+
+def read_table(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """Read a table written by :func:`write_table` (CSV or Parquet by suffix)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, "no such file")
+    try:
+        df = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+    except (ValueError, pd.errors.ParserError, ImportError) as exc:
+        raise InputError(path, f"unreadable table ({str(exc).splitlines()[0]})") from None
+    if df.empty:
+        raise InputError(path, "empty table", line=1)
+    df.attrs["source"] = str(path)
+    return df

@@ -1,0 +1,103 @@
+"""Thermo output of a run as a DataFrame: a LAMMPS log or a CSV/whitespace table.
+
+Column names are made uniform so the decks' naming can vary: lower-cased, a ``v_`` prefix
+dropped (``v_ea`` → ``ea``), LAMMPS' ``vol`` read as ``volume``, and a caller's ``raw=name``
+map applied first. Units are whatever the deck wrote (SI in tropdem: Pa, m³, strains as
+fractions, compression positive).
+"""
+from __future__ import annotations
+
+import os
+import re
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+from lammps.formats import LogFile
+
+from .dumpfile import open_text
+from .errors import InputError
+
+ALIASES = {"vol": "volume"}
+
+
+def read_thermo(path: str | os.PathLike[str], fmt: str = "auto",
+                rename: Mapping[str, str] | None = None) -> pd.DataFrame:
+    """Read thermo output; ``fmt`` is "log", "csv" or "auto" (a file starting with
+    ``LAMMPS (`` or named ``log*`` is a log). The result has an integer ``step`` column."""
+    path = str(path)
+    if not os.path.isfile(path):
+        raise InputError(path, "no such file")
+    if fmt == "auto":
+        with open_text(path) as fh:
+            first = fh.readline()
+        is_log = first.startswith("LAMMPS (") or os.path.basename(path).startswith("log")
+        fmt = "log" if is_log else "csv"
+    df = _read_log(path) if fmt == "log" else _read_table(path)
+    df = _normalise(df, rename or {})
+    if "step" not in df.columns:
+        raise InputError(path, f"no 'step' column among: {' '.join(df.columns)}")
+    df["step"] = df["step"].astype(np.int64)
+    df.attrs["source"] = path
+    return df
+
+
+def _read_log(path: str) -> pd.DataFrame:
+    try:
+        log = LogFile(path)
+    except (ValueError, RuntimeError) as exc:
+        raise InputError(path, f"unreadable LAMMPS log ({exc})") from None
+    runs = []
+    for k, run in enumerate(log.runs):
+        lengths = {len(v) for v in run.values()}
+        if len(lengths) > 1:
+            raise InputError(path, f"thermo run {k} has columns of unequal length (a cut line?)")
+        runs.append(pd.DataFrame(run))
+    if not runs:
+        raise InputError(path, "no completed thermo run in this log (no 'Loop time' line)")
+    df = pd.concat(runs, ignore_index=True)
+    # each run repeats the last step of the one before: keep the later row
+    step = df["Step"] if "Step" in df else df.iloc[:, 0]
+    return df[step.ne(step.shift(-1))].reset_index(drop=True)
+
+
+def _is_numeric(line: str) -> bool:
+    try:
+        [float(w) for w in re.split(r"[,\s]+", line.strip())]
+        return True
+    except ValueError:
+        return False
+
+
+def _read_table(path: str) -> pd.DataFrame:
+    header, skip = None, 0
+    with open_text(path) as fh:
+        for k, line in enumerate(fh):
+            if line.strip() and _is_numeric(line):
+                break
+            if line.strip():
+                header, skip = line.strip().lstrip("#").strip(), k + 1
+        else:
+            raise InputError(path, "empty file: no data rows", line=skip + 1)
+    if header is None:
+        raise InputError(path, "no header row naming the columns", line=1)
+    sep = "," if "," in header else r"\s+"
+    names = [n.strip() for n in re.split(sep, header)]
+    with open_text(path) as fh:
+        df = pd.read_csv(fh, sep=sep, skiprows=skip, names=names, comment="#", header=None)
+    for col in df.columns:
+        values = pd.to_numeric(df[col], errors="coerce")
+        bad = np.flatnonzero(values.isna() & df[col].notna())
+        if bad.size:
+            raise InputError(path, f"non-numeric value {df[col].iloc[bad[0]]!r} in column {col}",
+                             line=skip + 1 + int(bad[0]))
+        df[col] = values
+    return df
+
+
+def _normalise(df: pd.DataFrame, rename: Mapping[str, str]) -> pd.DataFrame:
+    df = df.rename(columns=lambda c: str(c).strip().lower())
+    df = df.rename(columns={k.lower(): v for k, v in rename.items()})
+    short = {c: c[2:] for c in df.columns if c.startswith("v_") and c[2:] not in df.columns}
+    df = df.rename(columns=short)
+    return df.rename(columns={a: n for a, n in ALIASES.items() if n not in df.columns})

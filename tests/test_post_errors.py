@@ -1,0 +1,130 @@
+"""Bad input: one line naming file, frame and line; exit status 2; no output left behind."""
+import gzip
+import pathlib
+import re
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "postprocess"))
+
+import pytest
+
+from tropdem_post import cli
+
+HEADER = "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {what}\n{n}\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n"
+ATOMS = "ITEM: ATOMS id type radius x y z\n1 1 0.1 0.2 0.2 0.2\n2 1 0.1 0.39 0.2 0.2\n"
+CONTACT_COLS = "id1 id2 phase gap fn fx fy fz dx dy dz"
+ENTRY = "1 2 1 -0.01 5.0 -5.0 0 0 -0.19 0 0\n"
+
+
+def particles(step, rows=ATOMS):
+    return HEADER.format(step=step, what="ATOMS", n=2) + rows
+
+
+def contacts(step, cols=CONTACT_COLS, row=ENTRY):
+    return HEADER.format(step=step, what="ENTRIES", n=1) + f"ITEM: ENTRIES {cols}\n" + row
+
+
+def run_table(tmp_path, capsys, p_text=None, c_text=None, gz=False):
+    """Run ``table`` on the given dump texts; return (status, stderr, output dir listing)."""
+    args = []
+    for flag, text, name in (("-p", p_text, "p.dump"), ("-c", c_text, "c.dump")):
+        if text is not None:
+            path = tmp_path / name
+            if isinstance(text, bytes):
+                path.write_bytes(text)
+            else:
+                with (gzip.open if gz else open)(path, "wt") as fh:
+                    fh.write(text)
+            args += [flag, str(path)]
+    out = tmp_path / "out"
+    out.mkdir()
+    status = cli.main(["table", *args, "-o", str(out / "run.csv"), "--no-progress"])
+    return status, capsys.readouterr().err, sorted(p.name for p in out.iterdir())
+
+
+def located(err, path, frame, line):
+    """The message is one line: ``tropdem-post: error: <file>: frame <k> (line <n>): <what>``."""
+    assert err.count("\n") == 1 and "Traceback" not in err
+    m = re.fullmatch(rf"tropdem-post: error: {re.escape(str(path))}: frame (\d+) \(line (\d+)\): (.+)\n", err)
+    assert m, err
+    assert (int(m.group(1)), int(m.group(2))) == (frame, line), err
+    return m.group(3)
+
+
+def test_truncated_last_frame(tmp_path, capsys):
+    text = particles(0) + particles(100)[:-len("2 1 0.1 0.39 0.2 0.2\n")]
+    status, err, left = run_table(tmp_path, capsys, p_text=text)
+    # frame 1 starts at line 12; its row count is on line 15, its last line is 21
+    what = located(err, tmp_path / "p.dump", 1, 21)
+    assert status == 2 and left == []
+    assert "truncated frame: 2 rows announced at line 15, the file ends after 1" in what
+
+
+def test_row_cut_mid_line_is_truncation_not_data(tmp_path, capsys):
+    text = particles(0)[:-len("2 0.2\n")]                    # "2 1 0.1 0.39 0." has 5 numbers
+    status, err, left = run_table(tmp_path, capsys, p_text=text)
+    assert "truncated frame" in located(err, tmp_path / "p.dump", 0, 11)
+    assert status == 2 and left == []
+
+
+def test_truncated_gzip(tmp_path, capsys):
+    whole = gzip.compress((particles(0) + particles(100)).encode())
+    status, err, left = run_table(tmp_path, capsys, p_text=whole[:-12])
+    assert status == 2 and left == []
+    m = re.fullmatch(rf"tropdem-post: error: {re.escape(str(tmp_path / 'p.dump'))}: frame 1 "
+                     r"\(line \d+\): truncated frame.*\n", err)
+    assert m, err
+
+
+def test_missing_columns_are_listed_with_the_deck_line(tmp_path, capsys):
+    c_text = contacts(0, cols="id1 id2 phase fx fy fz dx dy dz", row="1 2 1 -5.0 0 0 -0.19 0 0\n")
+    status, err, left = run_table(tmp_path, capsys, p_text=particles(0), c_text=c_text)
+    what = located(err, tmp_path / "c.dump", 0, 9)           # the ITEM: ENTRIES line
+    assert status == 2 and left == []
+    assert what.startswith("missing columns gap, fn; needed: " + CONTACT_COLS)
+    assert "'dump <ID> all local" in what
+
+
+def test_particle_and_contact_timesteps_must_match(tmp_path, capsys):
+    status, err, left = run_table(tmp_path, capsys, p_text=particles(0) + particles(1000),
+                                  c_text=contacts(0) + contacts(500))
+    what = located(err, tmp_path / "c.dump", 1, 12)          # frame 1's timestep value
+    assert status == 2 and left == []
+    assert what == f"timestep 500 does not match timestep 1000 of particle frame 1 in {tmp_path / 'p.dump'}"
+
+
+def test_contact_dump_with_fewer_frames(tmp_path, capsys):
+    status, err, left = run_table(tmp_path, capsys, p_text=particles(0) + particles(1000),
+                                  c_text=contacts(0))
+    assert "the contact dump ends earlier" in located(err, tmp_path / "p.dump", 1, 13)
+    assert status == 2 and left == []
+
+
+@pytest.mark.parametrize("gz", [False, True])
+def test_empty_file(tmp_path, capsys, gz):
+    status, err, left = run_table(tmp_path, capsys, p_text="", gz=gz)
+    assert located(err, tmp_path / "p.dump", 0, 1) == "empty file: no 'ITEM: TIMESTEP' found"
+    assert status == 2 and left == []
+
+
+def test_bad_phase_value_points_at_its_row(tmp_path, capsys):
+    c_text = contacts(0, row=ENTRY.replace("1 2 1 ", "1 2 7 "))
+    status, err, left = run_table(tmp_path, capsys, p_text=particles(0), c_text=c_text)
+    assert located(err, tmp_path / "c.dump", 0, 10) == "phase 7 is not 0, 1 or 2"
+    assert status == 2 and left == []
+
+
+def test_missing_file(tmp_path, capsys):
+    assert cli.main(["table", "-p", str(tmp_path / "nope"), "-o", str(tmp_path / "t.csv")]) == 2
+    assert capsys.readouterr().err == f"tropdem-post: error: {tmp_path / 'nope'}: no such file\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_plot_of_a_missing_column_writes_nothing(tmp_path, capsys):
+    table = tmp_path / "t.csv"
+    table.write_text("step,ea\n0,0.0\n1,0.01\n")
+    out = tmp_path / "figs"
+    assert cli.main(["plot", str(table), "--kind", "q-ea", "-o", str(out)]) == 2
+    assert capsys.readouterr().err == (f"tropdem-post: error: {table}: column 'q' is missing "
+                                       "or empty; it is needed for this plot\n")
+    assert not out.exists() or list(out.iterdir()) == []
