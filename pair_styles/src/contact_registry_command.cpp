@@ -25,14 +25,17 @@ void ContactRegistryCommand::command(int narg, char **arg)
   auto *pair = dynamic_cast<PairGranularTropdem *>(force->pair_match("granular/tropdem", 1, 0));
   if (!pair) error->all(FLERR, "contact_registry needs pair_style granular/tropdem");
   FixContactRegistry *reg = pair->registry();
+  reg->prune_missing();
   const std::string what = arg[0];
 
   if (what == "record") {
     if (narg != 1) error->all(FLERR, "contact_registry record: takes no arguments");
     reg->start_recording();
     pair->request_rephase();
-    utils::logmesg(lmp, "contact_registry: recording (contacts follow the coarse law; {} pairs "
-                        "registered so far)\n", reg->size());
+    const bigint nreg = reg->size();
+    if (comm->me == 0)
+      utils::logmesg(lmp, "contact_registry: recording (contacts follow the coarse law; {} "
+                          "pairs registered so far)\n", nreg);
   } else if (what == "freeze") {
     double margin = std::numeric_limits<double>::infinity();
     for (int iarg = 1; iarg < narg; iarg += 2) {
@@ -54,26 +57,32 @@ void ContactRegistryCommand::command(int narg, char **arg)
     if (!reg->recording()) error->all(FLERR, "contact_registry freeze: no recording window is open");
     const bigint dropped = reg->freeze(margin);
     pair->request_rephase();
-    utils::logmesg(lmp, "contact_registry: frozen with margin {}: {} coarse pairs registered, {} "
-                        "dropped by the margin\n", margin, reg->size(), dropped);
+    const bigint nreg = reg->size();
+    if (comm->me == 0)
+      utils::logmesg(lmp, "contact_registry: frozen with margin {}: {} coarse pairs registered, "
+                          "{} dropped by the margin\n", margin, nreg, dropped);
   } else if (what == "write") {
     if (narg != 2) error->all(FLERR, "contact_registry write: expected one file name");
     reg->write_file(arg[1]);
-    utils::logmesg(lmp, "contact_registry: {} pairs written to {}\n", reg->size(), arg[1]);
+    const bigint nreg = reg->size();
+    if (comm->me == 0) utils::logmesg(lmp, "contact_registry: {} pairs written to {}\n", nreg, arg[1]);
   } else if (what == "read") {
     if (narg < 2 || narg > 3 || (narg == 3 && strcmp(arg[2], "append") != 0))
       error->all(FLERR, "contact_registry read: expected 'read FILE [append]'");
     const bigint n = reg->read_file(arg[1], narg == 3);
     pair->request_rephase();
-    utils::logmesg(lmp, "contact_registry: {} pairs read from {}, {} registered\n", n, arg[1],
-                   reg->size());
+    const bigint nreg = reg->size();
+    if (comm->me == 0)
+      utils::logmesg(lmp, "contact_registry: {} pairs read from {}, {} registered\n", n, arg[1], nreg);
   } else if (what == "clear") {
     if (narg != 1) error->all(FLERR, "contact_registry clear: takes no arguments");
     reg->clear();
     pair->request_rephase();
   } else if (what == "info") {
-    utils::logmesg(lmp, "contact_registry: {} coarse pairs registered, recording {}\n",
-                   reg->size(), reg->recording() ? "on" : "off");
+    const bigint nreg = reg->size();
+    if (comm->me == 0)
+      utils::logmesg(lmp, "contact_registry: {} coarse pairs registered, recording {}\n", nreg,
+                     reg->recording() ? "on" : "off");
   } else
     error->all(FLERR,
                "contact_registry: unknown action '{}' (expected record, freeze, write, read, "

@@ -300,8 +300,11 @@ int FixContactMemory::size_restart(int i)
 
 int FixContactMemory::maxsize_restart()
 {
+  // rank 0 writes this value into the file: it must be the largest over all ranks
   sync_records();
-  return records.max_packed_size(atom->nlocal);
+  int mine = records.max_packed_size(atom->nlocal), all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, world);
+  return all;
 }
 
 double FixContactMemory::memory_usage()

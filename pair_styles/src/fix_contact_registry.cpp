@@ -43,6 +43,11 @@ void FixContactRegistry::update_exchange_size()
   maxexchange = records.max_packed_size(atom->nlocal);
 }
 
+void FixContactRegistry::init()
+{
+  prune_missing();    // atoms may have been deleted since the last run
+}
+
 bigint FixContactRegistry::size() const
 {
   bigint n = 0, all = 0;
@@ -70,15 +75,17 @@ void FixContactRegistry::clear()
 
 bigint FixContactRegistry::freeze(double margin)
 {
-  recording_ = false;
   const bool all = std::isinf(margin);
   if (!all && margin >= neighbor->skin)
     error->all(FLERR,
                "contact_registry freeze margin {} must be smaller than the neighbor skin {} "
                "(or 'inf' to keep every pair that ever touched)",
                margin, neighbor->skin);
+  recording_ = false;
+  prune_missing();
   bigint dropped = 0;
   if (!all) {
+    refresh_ghosts();
     const int nlocal = atom->nlocal;
     double **x = atom->x;
     double *radius = atom->radius;
@@ -106,11 +113,46 @@ bigint FixContactRegistry::freeze(double margin)
 }
 
 /* ----------------------------------------------------------------------
+   owned and ghost atoms as a run would set them up: between runs ghosts may be missing
+   (after read_restart, displace_atoms) or out of date (after set)
+------------------------------------------------------------------------- */
+
+void FixContactRegistry::refresh_ghosts()
+{
+  lmp->init();
+  if (domain->triclinic) domain->x2lamda(atom->nlocal);
+  domain->pbc();
+  domain->reset_box();
+  comm->setup();
+  comm->exchange();
+  comm->borders();
+  if (domain->triclinic) domain->lamda2x(atom->nlocal + atom->nghost);
+}
+
+/* ----------------------------------------------------------------------
+   drop records whose partner no longer exists (delete_atoms)
+------------------------------------------------------------------------- */
+
+void FixContactRegistry::prune_missing()
+{
+  const tagint maxtag = atom->map_tag_max;
+  std::vector<int> mine(maxtag + 1, 0), exists(maxtag + 1, 0);
+  for (int i = 0; i < atom->nlocal; i++) mine[atom->tag[i]] = 1;
+  MPI_Allreduce(mine.data(), exists.data(), (int) (maxtag + 1), MPI_INT, MPI_MAX, world);
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = records.count(i) - 1; k >= 0; k--) {
+      const tagint t = records.tag(i, k);
+      if (t < 1 || t > maxtag || !exists[t]) records.remove(i, k);
+    }
+}
+
+/* ----------------------------------------------------------------------
    plain-text file: a comment header, then one "id1 id2" line per pair (id1 < id2)
 ------------------------------------------------------------------------- */
 
 void FixContactRegistry::write_file(const std::string &path)
 {
+  prune_missing();
   const int nlocal = atom->nlocal;
   tagint *tag = atom->tag;
   std::vector<tagint> mine;
@@ -292,7 +334,10 @@ int FixContactRegistry::size_restart(int i)
 
 int FixContactRegistry::maxsize_restart()
 {
-  return records.max_packed_size(atom->nlocal);
+  // rank 0 writes this value into the file: it must be the largest over all ranks
+  int mine = records.max_packed_size(atom->nlocal), all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, world);
+  return all;
 }
 
 double FixContactRegistry::memory_usage()

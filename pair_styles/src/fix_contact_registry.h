@@ -23,6 +23,7 @@ class FixContactRegistry : public Fix {
   FixContactRegistry(class LAMMPS *, int, char **);
   ~FixContactRegistry() override;
   int setmask() override { return 0; }
+  void init() override;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -57,10 +58,14 @@ class FixContactRegistry : public Fix {
   // returns the number of pairs read (global)
   bigint read_file(const std::string &path, bool append);
 
+  // drop records whose partner atom no longer exists (delete_atoms)
+  void prune_missing();
+
  private:
   tropdem::PerAtomRecords records;
   bool recording_;
   void update_exchange_size();
+  void refresh_ghosts();
 };
 
 }    // namespace LAMMPS_NS

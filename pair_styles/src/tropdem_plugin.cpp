@@ -8,6 +8,7 @@
 #include "fix_contact_memory.h"
 #include "fix_contact_registry.h"
 #include "lammps.h"
+#include "packing_command.h"
 #include "pair_granular_tropdem.h"
 
 using namespace LAMMPS_NS;
@@ -31,6 +32,10 @@ static Compute *phases_creator(LAMMPS *lmp, int narg, char **arg)
 static Command *registry_command_creator(LAMMPS *lmp)
 {
   return new ContactRegistryCommand(lmp);
+}
+static Command *packing_command_creator(LAMMPS *lmp)
+{
+  return new PackingCommand(lmp);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -72,5 +77,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "contact_registry";
   plugin.info = "tropdem recording window and file round trip of the contact registry";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &registry_command_creator;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "tropdem_packing";
+  plugin.info = "tropdem loose polydisperse packing with controlled overlaps (data file)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &packing_command_creator;
   (*reg)(&plugin, lmp);
 }

@@ -1,0 +1,343 @@
+/* ----------------------------------------------------------------------
+   tropdem — command tropdem_packing, see packing_command.h
+------------------------------------------------------------------------- */
+#include "packing_command.h"
+
+#include "comm.h"
+#include "error.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+// portable uniform [0,1) from the 64-bit Mersenne twister (std distributions are not portable)
+struct Rng {
+  std::mt19937_64 g;
+  explicit Rng(uint64_t seed) : g(seed) {}
+  double uniform() { return (double) (g() >> 11) * (1.0 / 9007199254740992.0); }
+  int below(int n) { return (int) (uniform() * n); }
+};
+
+struct Grading {
+  std::vector<double> logd, finer;    // percent finer by mass vs log10 d
+};
+
+Grading read_grading(Error *error, const std::string &path)
+{
+  Grading g;
+  FILE *fp = fopen(path.c_str(), "r");
+  if (!fp) error->one(FLERR, "tropdem_packing: cannot open grading file {}", path);
+  char line[512];
+  int lineno = 0;
+  while (fgets(line, sizeof(line), fp)) {
+    lineno++;
+    auto words = utils::split_words(utils::trim_comment(line));
+    if (words.empty()) continue;
+    if (words.size() != 2 || !utils::is_double(words[0]) || !utils::is_double(words[1])) {
+      fclose(fp);
+      error->one(FLERR, "tropdem_packing: grading file {} line {}: expected 'diameter percent'",
+                 path, lineno);
+    }
+    const double d = std::stod(words[0]), p = std::stod(words[1]);
+    if (d <= 0.0 || p < 0.0 || p > 100.0 ||
+        (!g.logd.empty() && (std::log10(d) <= g.logd.back() || p < g.finer.back()))) {
+      fclose(fp);
+      error->one(FLERR,
+                 "tropdem_packing: grading file {} line {}: diameters must increase and percent "
+                 "finer must not decrease, within 0..100",
+                 path, lineno);
+    }
+    g.logd.push_back(std::log10(d));
+    g.finer.push_back(p);
+  }
+  fclose(fp);
+  if (g.logd.size() < 2 || g.finer.front() != 0.0 || g.finer.back() != 100.0)
+    error->one(FLERR,
+               "tropdem_packing: grading file {} needs at least two lines, from 0 to 100 percent "
+               "finer",
+               path);
+  return g;
+}
+
+// stratified diameters: number density = mass density / d^3 on a fine log grid
+std::vector<double> sample_diameters(const Grading &g, int n)
+{
+  const int ngrid = 4000;
+  const double lo = g.logd.front(), hi = g.logd.back();
+  std::vector<double> cdf(ngrid + 1, 0.0), edge(ngrid + 1);
+  for (int k = 0; k <= ngrid; k++) edge[k] = lo + (hi - lo) * k / ngrid;
+  auto finer = [&](double x) {
+    size_t s = std::upper_bound(g.logd.begin(), g.logd.end(), x) - g.logd.begin();
+    if (s == 0) return 0.0;
+    if (s >= g.logd.size()) return 100.0;
+    const double t = (x - g.logd[s - 1]) / (g.logd[s] - g.logd[s - 1]);
+    return g.finer[s - 1] + t * (g.finer[s] - g.finer[s - 1]);
+  };
+  for (int k = 0; k < ngrid; k++) {
+    const double dm = std::pow(10.0, 0.5 * (edge[k] + edge[k + 1]));
+    cdf[k + 1] = cdf[k] + (finer(edge[k + 1]) - finer(edge[k])) / (dm * dm * dm);
+  }
+  std::vector<double> d(n);
+  for (int m = 0; m < n; m++) {
+    const double q = (m + 0.5) / n * cdf[ngrid];
+    const size_t k = std::upper_bound(cdf.begin(), cdf.end(), q) - cdf.begin() - 1;
+    const double t = (cdf[k + 1] > cdf[k]) ? (q - cdf[k]) / (cdf[k + 1] - cdf[k]) : 0.0;
+    d[m] = std::pow(10.0, edge[k] + t * (edge[k + 1] - edge[k]));
+  }
+  return d;
+}
+
+// periodic cell list for overlap checks
+struct Grid {
+  double L, cell;
+  int nc;
+  std::vector<std::vector<int>> cells;
+  Grid(double L_, double cell_) : L(L_)
+  {
+    nc = std::max(1, (int) (L / cell_));
+    cell = L / nc;
+    cells.resize((size_t) nc * nc * nc);
+  }
+  int index(const double *x) const
+  {
+    int c[3];
+    for (int k = 0; k < 3; k++) c[k] = std::min(nc - 1, std::max(0, (int) (x[k] / cell)));
+    return (c[0] * nc + c[1]) * nc + c[2];
+  }
+  void add(int i, const double *x) { cells[index(x)].push_back(i); }
+  void remove(int i, const double *x)
+  {
+    auto &v = cells[index(x)];
+    v.erase(std::find(v.begin(), v.end(), i));
+  }
+};
+
+double periodic_dist(const double *a, const double *b, double L)
+{
+  double s = 0.0;
+  for (int k = 0; k < 3; k++) {
+    double d = a[k] - b[k];
+    d -= L * std::round(d / L);
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+
+// does a sphere of radius r at x overlap any placed sphere other than `skip1`, `skip2`?
+bool overlaps_any(const Grid &grid, const std::vector<double> &x, const std::vector<double> &r,
+                  const double *xi, double ri, double rmax, int skip1, int skip2)
+{
+  const int reach = (int) std::ceil((ri + rmax) / grid.cell);
+  int c0[3];
+  for (int k = 0; k < 3; k++) c0[k] = std::min(grid.nc - 1, std::max(0, (int) (xi[k] / grid.cell)));
+  const int span = std::min(reach, (grid.nc - 1) / 2);
+  for (int a = -span; a <= span; a++)
+    for (int b = -span; b <= span; b++)
+      for (int c = -span; c <= span; c++) {
+        const int ia = ((c0[0] + a) % grid.nc + grid.nc) % grid.nc;
+        const int ib = ((c0[1] + b) % grid.nc + grid.nc) % grid.nc;
+        const int ic = ((c0[2] + c) % grid.nc + grid.nc) % grid.nc;
+        for (int j : grid.cells[(ia * grid.nc + ib) * grid.nc + ic]) {
+          if (j == skip1 || j == skip2) continue;
+          if (periodic_dist(xi, &x[3 * j], grid.L) < ri + r[j]) return true;
+        }
+      }
+  if (reach > span) {    // box smaller than the stencil: brute force
+    for (size_t j = 0; j < r.size(); j++) {
+      if ((int) j == skip1 || (int) j == skip2 || r[j] == 0.0) continue;
+      if (periodic_dist(xi, &x[3 * j], grid.L) < ri + r[j]) return true;
+    }
+  }
+  return false;
+}
+
+double number_arg(LAMMPS *lmp, const char *key, const char *val)
+{
+  if (!utils::is_double(val))
+    lmp->error->all(FLERR, "tropdem_packing: value '{}' of '{}' is not a number", val, key);
+  return utils::numeric(FLERR, val, false, lmp);
+}
+
+}    // namespace
+
+void PackingCommand::command(int narg, char **arg)
+{
+  if (narg < 1) error->all(FLERR, "tropdem_packing: expected 'tropdem_packing FILE n N ...'");
+  const std::string file = arg[0];
+  int n = 0, overlaps = 0, ntypes = 1;
+  double dmin = 4e-3, ratio = 10.0, depth = 0.2, phi = 0.3, rho = 2710.0;
+  bool dmin_set = false;
+  uint64_t seed = 12345;
+  std::string grading = "loguniform";
+  for (int iarg = 1; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) error->all(FLERR, "tropdem_packing: missing value after '{}'", key);
+    const char *val = arg[iarg + 1];
+    if (key == "grading") {
+      grading = val;
+      continue;
+    }
+    const double v = number_arg(lmp, key.c_str(), val);
+    if (key == "n")
+      n = (int) v;
+    else if (key == "dmin") {
+      dmin = v;
+      dmin_set = true;
+    } else if (key == "ratio")
+      ratio = v;
+    else if (key == "overlaps")
+      overlaps = (int) v;
+    else if (key == "depth")
+      depth = v;
+    else if (key == "fraction")
+      phi = v;
+    else if (key == "density")
+      rho = v;
+    else if (key == "seed")
+      seed = (uint64_t) v;
+    else if (key == "types")
+      ntypes = (int) v;
+    else
+      error->all(FLERR,
+                 "tropdem_packing: unknown keyword '{}' (expected n, grading, dmin, ratio, "
+                 "overlaps, depth, fraction, density, seed, types)",
+                 key);
+  }
+  if (n <= 0) error->all(FLERR, "tropdem_packing: 'n' must be a positive number of spheres");
+  if (dmin <= 0.0) error->all(FLERR, "tropdem_packing: 'dmin' must be > 0");
+  if (ratio < 1.0) error->all(FLERR, "tropdem_packing: 'ratio' must be >= 1");
+  if (overlaps < 0 || 2 * overlaps > n)
+    error->all(FLERR, "tropdem_packing: 'overlaps' must be between 0 and n/2");
+  if (depth <= 0.0 || depth >= 1.0) error->all(FLERR, "tropdem_packing: 'depth' must be in (0, 1)");
+  if (phi <= 0.0 || phi > 0.45)
+    error->all(FLERR, "tropdem_packing: 'fraction' must be in (0, 0.45] (random addition)");
+  if (rho <= 0.0) error->all(FLERR, "tropdem_packing: 'density' must be > 0");
+  if (ntypes < 1) error->all(FLERR, "tropdem_packing: 'types' must be >= 1");
+
+  int ok = 1;
+  std::string summary;
+  if (comm->me == 0) {
+    Grading g;
+    if (grading == "loguniform") {
+      g.logd = {std::log10(dmin), std::log10(dmin * ratio)};
+      g.finer = {0.0, 100.0};
+    } else {
+      g = read_grading(error, grading);
+      if (dmin_set || ratio != 10.0) {    // rescale the curve in log d onto [dmin, dmin ratio]
+        const double lo = g.logd.front(), span = g.logd.back() - lo;
+        for (double &x : g.logd)
+          x = std::log10(dmin) + (x - lo) / (span > 0 ? span : 1.0) * std::log10(ratio);
+      }
+    }
+    std::vector<double> d = sample_diameters(g, n);
+    std::sort(d.begin(), d.end(), std::greater<double>());    // place the big ones first
+    std::vector<double> r(n);
+    double vs = 0.0;
+    for (int i = 0; i < n; i++) {
+      r[i] = 0.5 * d[i];
+      vs += M_PI / 6.0 * d[i] * d[i] * d[i];
+    }
+    const double L = std::cbrt(vs / phi), rmax = r[0];
+    Rng rng(seed);
+    Grid grid(L, 2.0 * rmax);
+    std::vector<double> x(3 * (size_t) n, 0.0);
+    std::vector<double> placed_r(n, 0.0);
+    for (int i = 0; i < n && ok; i++) {
+      bool done = false;
+      for (int attempt = 0; attempt < 100000 && !done; attempt++) {
+        double xi[3] = {rng.uniform() * L, rng.uniform() * L, rng.uniform() * L};
+        if (!overlaps_any(grid, x, placed_r, xi, r[i], rmax, -1, -1)) {
+          for (int k = 0; k < 3; k++) x[3 * i + k] = xi[k];
+          placed_r[i] = r[i];
+          grid.add(i, xi);
+          done = true;
+        }
+      }
+      if (!done) ok = 0;
+    }
+    // deliberate overlaps: move sphere i against a partner j, each sphere in one pair at most
+    std::vector<char> used(n, 0);
+    int made = 0;
+    for (int k = 0; k < overlaps && ok; k++) {
+      bool done = false;
+      for (int attempt = 0; attempt < 10000 && !done; attempt++) {
+        const int i = rng.below(n), j = rng.below(n);
+        if (i == j || used[i] || used[j]) continue;
+        const double delta = depth * std::min(r[i], r[j]);
+        double u[3], norm = 0.0;
+        for (int m = 0; m < 3; m++) {
+          u[m] = rng.uniform() - 0.5;
+          norm += u[m] * u[m];
+        }
+        norm = std::sqrt(norm);
+        if (norm < 1e-3) continue;
+        double xi[3];
+        for (int m = 0; m < 3; m++) {
+          xi[m] = x[3 * j + m] + (r[i] + r[j] - delta) * u[m] / norm;
+          xi[m] -= L * std::floor(xi[m] / L);
+        }
+        if (overlaps_any(grid, x, placed_r, xi, r[i], rmax, i, j)) continue;
+        grid.remove(i, &x[3 * i]);
+        for (int m = 0; m < 3; m++) x[3 * i + m] = xi[m];
+        grid.add(i, xi);
+        used[i] = used[j] = 1;
+        made++;
+        done = true;
+      }
+      if (!done) ok = 0;
+    }
+
+    if (ok) {
+      FILE *fp = fopen(file.c_str(), "w");
+      if (!fp) {
+        ok = -1;
+      } else {
+        const double lo = std::log10(d.back()), hi = std::log10(d.front());
+        fmt::print(fp,
+                   "tropdem_packing n {} dmin {} ratio {} overlaps {} depth {} fraction {} seed {}\n\n"
+                   "{} atoms\n{} atom types\n\n0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\n"
+                   "Atoms # sphere\n\n",
+                   n, dmin, ratio, made, depth, phi, seed, n, ntypes, L, L, L);
+        for (int i = 0; i < n; i++) {
+          int t = 1;
+          if (ntypes > 1 && hi > lo)
+            t = 1 + std::min(ntypes - 1, (int) ((std::log10(d[i]) - lo) / (hi - lo) * ntypes));
+          fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, t, d[i], rho,
+                     x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        }
+        fclose(fp);
+        std::vector<double> sorted(d.begin(), d.end());
+        std::sort(sorted.begin(), sorted.end());
+        // d50 by mass
+        double acc = 0.0, d50 = sorted.back();
+        for (double di : sorted) {
+          acc += M_PI / 6.0 * di * di * di;
+          if (acc >= 0.5 * vs) {
+            d50 = di;
+            break;
+          }
+        }
+        summary = fmt::format(
+            "tropdem_packing: {} spheres, d = {:.4g} .. {:.4g} m (d50 by mass {:.4g} m), cube "
+            "L = {:.6g} m, solid fraction {:.4g}, {} overlapping pairs -> {}\n",
+            n, sorted.front(), sorted.back(), d50, L, phi, made, file);
+      }
+    }
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (ok == 0)
+    error->all(FLERR,
+               "tropdem_packing: could not place all spheres or overlaps; lower 'fraction' or "
+               "'overlaps'");
+  if (ok < 0) error->all(FLERR, "tropdem_packing: cannot write file {}", file);
+  if (comm->me == 0) utils::logmesg(lmp, summary);
+}
