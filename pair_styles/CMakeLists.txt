@@ -53,6 +53,7 @@ set(TROPDEM_SOURCES
   src/fix_contact_registry.cpp
   src/contact_registry_command.cpp
   src/compute_contact_phases.cpp
+  src/compute_contact_local.cpp
   src/packing_command.cpp
 )
 add_library(tropdemplugin MODULE ${TROPDEM_SOURCES})

@@ -363,13 +363,19 @@ double PairGranularTropdem::single(int i, int j, int itype, int jtype, double rs
 {
   fforce = 0.0;
   for (int k = 0; k < NSINGLE; k++) svector[k] = 0.0;
-  double **x = atom->x;
   const double lim = atom->radius[i] + atom->radius[j] + reach_of(itype, jtype);
   if (rsq >= lim * lim) return 0.0;
-
   ensure_fixes();
   bool flip = false;
   const double *h = cmem->find_slot(i, j, flip);
+  contact_values(i, j, h, flip, svector, fforce);
+  return 0.0;
+}
+
+bool PairGranularTropdem::contact_values(int i, int j, const double *h, bool flip, double *out,
+                                         double &fforce) const
+{
+  double **x = atom->x;
   ContactHistory hist;
   int phase = PHASE_NONE;
   if (h) {
@@ -383,28 +389,31 @@ double PairGranularTropdem::single(int i, int j, int itype, int jtype, double rs
   if (phase == PHASE_NONE) phase = decide_phase(i, atom->tag[j]);
 
   const double del[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-  const double r = sqrt(rsq);
+  const double r = sqrt(del[0] * del[0] + del[1] * del[1] + del[2] * del[2]);
   PairState s;
   fill_state(i, j, r, del, s);
-  const ContactResult res = contact_step(pp(itype, jtype).of(phase), s, hist, update->dt, false);
-  if (!res.interacting) return 0.0;
+  const ContactResult res =
+      contact_step(pp(atom->type[i], atom->type[j]).of(phase), s, hist, update->dt, false);
+  for (int k = 0; k < NSINGLE; k++) out[k] = 0.0;
+  fforce = 0.0;
+  if (!res.interacting) return false;
 
-  svector[0] = phase;
-  svector[1] = res.gap;
-  svector[2] = res.fn;
-  svector[3] = res.fa;
+  out[0] = phase;
+  out[1] = res.gap;
+  out[2] = res.fn;
+  out[3] = res.fa;
   for (int k = 0; k < 3; k++) {
-    svector[4 + k] = res.fs[k];
-    svector[8 + k] = res.mr[k];
-    svector[14 + k] = res.force[k];
-    svector[17 + k] = -del[k];
+    out[4 + k] = res.fs[k];
+    out[8 + k] = res.mr[k];
+    out[14 + k] = res.force[k];
+    out[17 + k] = -del[k];
   }
-  svector[7] = len3(res.fs);
-  svector[11] = len3(res.mr);
-  svector[12] = res.sliding ? 1.0 : 0.0;
-  svector[13] = res.rolling_slip ? 1.0 : 0.0;
+  out[7] = len3(res.fs);
+  out[11] = len3(res.mr);
+  out[12] = res.sliding ? 1.0 : 0.0;
+  out[13] = res.rolling_slip ? 1.0 : 0.0;
   fforce = -dot3(res.force, s.n) / r;
-  return 0.0;
+  return true;
 }
 
 /* ----------------------------------------------------------------------

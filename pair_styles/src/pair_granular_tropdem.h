@@ -45,6 +45,12 @@ class PairGranularTropdem : public Pair {
   // contacts of the last force evaluation on this rank, each pair counted once
   const bigint *counts() const { return ncount; }
   int rule() const { return phase_rule; }
+  // the NSINGLE values of single() for the pair (i, j) with history slot h (nullptr: none;
+  // flip: h is stored from j's side); false if the pair does not interact
+  bool contact_values(int i, int j, const double *h, bool flip, double *out, double &fforce) const;
+  class NeighList *pair_list() const { return list; }
+  // interaction range beyond contact for this type pair under the current rule (m)
+  double type_reach(int itype, int jtype) const { return reach_of(itype, jtype); }
 
  private:
   int phase_rule;

@@ -3,6 +3,7 @@
 ------------------------------------------------------------------------- */
 #include "plugin_abi.h"
 
+#include "compute_contact_local.h"
 #include "compute_contact_phases.h"
 #include "contact_registry_command.h"
 #include "fix_contact_memory.h"
@@ -28,6 +29,10 @@ static Fix *registry_creator(LAMMPS *lmp, int narg, char **arg)
 static Compute *phases_creator(LAMMPS *lmp, int narg, char **arg)
 {
   return new ComputeContactPhases(lmp, narg, arg);
+}
+static Compute *contact_local_creator(LAMMPS *lmp, int narg, char **arg)
+{
+  return new ComputeContactLocal(lmp, narg, arg);
 }
 static Command *registry_command_creator(LAMMPS *lmp)
 {
@@ -71,6 +76,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "contact/phases";
   plugin.info = "tropdem numbers of coarse and fine contacts and of registered pairs";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &phases_creator;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "contact/local";
+  plugin.info = "tropdem one row per interacting pair: IDs, phase, gap, forces, moments, branch";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &contact_local_creator;
   (*reg)(&plugin, lmp);
 
   plugin.style = "command";
