@@ -3,15 +3,23 @@
 ------------------------------------------------------------------------- */
 #include "compute_contact_phases.h"
 
+#include "atom.h"
+#include "contact_law.h"
 #include "error.h"
+#include "fix_contact_memory.h"
 #include "fix_contact_registry.h"
 #include "force.h"
+#include "neigh_list.h"
 #include "pair_granular_tropdem.h"
 #include "update.h"
 
-using namespace LAMMPS_NS;
+#include <cmath>
+#include <vector>
 
-static constexpr int NVEC = 5;
+using namespace LAMMPS_NS;
+using namespace tropdem;
+
+static constexpr int NVEC = 17;
 
 ComputeContactPhases::ComputeContactPhases(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), pair(nullptr)
@@ -35,14 +43,90 @@ void ComputeContactPhases::init()
   if (!pair) error->all(FLERR, "Compute contact/phases needs pair_style granular/tropdem");
 }
 
+static double anisotropy(const double *f)    // f = sums of n_x^2, n_y^2, n_z^2
+{
+  const double h = 0.5 * (f[0] + f[1]);
+  return (f[2] + 2.0 * h > 0.0) ? 3.0 * (f[2] - h) / (f[2] + 2.0 * h) : 0.0;
+}
+
 void ComputeContactPhases::compute_vector()
 {
   invoked_vector = update->ntimestep;
-  bigint local[PairGranularTropdem::N_COUNTS], all[PairGranularTropdem::N_COUNTS];
-  for (int k = 0; k < PairGranularTropdem::N_COUNTS; k++) local[k] = pair->counts()[k];
-  MPI_Allreduce(local, all, PairGranularTropdem::N_COUNTS, MPI_LMP_BIGINT, MPI_SUM, world);
-  for (int k = 0; k < PairGranularTropdem::N_COUNTS; k++) vector[k] = (double) all[k];
   FixContactRegistry *reg = pair->registry();
-  vector[3] = (double) reg->size();
+  const double nreg = (double) reg->size();
+  NeighList *list = pair->pair_list();
+  FixContactMemory *cmem = pair->contact_memory();
+
+  // local sums: [0..2] counts, [3] particles, [4] rattlers, [5..13] fabric sums (phase x xyz)
+  double local[14] = {0.0}, all[14];
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  if (list && cmem && cmem->slots_valid()) {
+    double **x = atom->x;
+    const double *radius = atom->radius;
+    const int *type = atom->type;
+    const tagint *tag = atom->tag;
+    std::vector<int> touching(nlocal, 0);
+    double values[PairGranularTropdem::NSINGLE], fforce;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      if (!(mask[i] & groupbit)) continue;
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!(mask[j] & groupbit)) continue;
+        const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+        const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const double lim = radius[i] + radius[j] + pair->type_reach(type[i], type[j]);
+        if (rsq >= lim * lim) continue;
+        if (!pair->contact_values(i, j, cmem->slot(i, jj), false, values, fforce)) continue;
+        const bool touch = values[1] < 0.0;
+        if (touch) {
+          touching[i]++;
+          if (j < nlocal) touching[j]++;    // a ghost partner counts on its own rank
+        }
+        if (j >= nlocal && tag[i] > tag[j]) continue;    // each pair once
+        const int phase = (int) values[0];
+        if (!touch) {
+          local[2] += 1.0;
+          continue;
+        }
+        const int p = (phase == PHASE_COARSE) ? 0 : 1;
+        local[p] += 1.0;
+        for (int k = 0; k < 3; k++) local[5 + 3 * p + k] += d[k] * d[k] / rsq;
+      }
+    }
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      local[3] += 1.0;
+      if (touching[i] <= 1) local[4] += 1.0;
+    }
+  } else {
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) {
+        local[3] += 1.0;
+        local[4] += 1.0;
+      }
+  }
+  MPI_Allreduce(local, all, 14, MPI_DOUBLE, MPI_SUM, world);
+
+  const double nc = all[0], nf = all[1], n = all[3], nr = all[4];
+  double fab_all[3];
+  for (int k = 0; k < 3; k++) fab_all[k] = all[5 + k] + all[8 + k];
+  vector[0] = nc;
+  vector[1] = nf;
+  vector[2] = all[2];
+  vector[3] = nreg;
   vector[4] = reg->recording() ? 1.0 : 0.0;
+  vector[5] = n;
+  vector[6] = nr;
+  const double counts[3] = {nc + nf, nc, nf};
+  for (int k = 0; k < 3; k++) {
+    vector[7 + k] = (n > 0.0) ? 2.0 * counts[k] / n : 0.0;
+    vector[10 + k] = (n - nr > 0.0) ? 2.0 * counts[k] / (n - nr) : 0.0;
+  }
+  vector[13] = anisotropy(fab_all);
+  vector[14] = anisotropy(&all[5]);
+  vector[15] = anisotropy(&all[8]);
+  vector[16] = (nc + nf > 0.0) ? nf / (nc + nf) : 0.0;
 }

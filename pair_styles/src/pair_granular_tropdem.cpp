@@ -43,7 +43,6 @@ PairGranularTropdem::PairGranularTropdem(LAMMPS *lmp) :
   centroidstressflag = CENTROID_SAME;
   single_extra = NSINGLE;
   svector = new double[NSINGLE];
-  for (int k = 0; k < N_COUNTS; k++) ncount[k] = 0;
 }
 
 PairGranularTropdem::~PairGranularTropdem()
@@ -280,8 +279,6 @@ void PairGranularTropdem::compute(int eflag, int vflag)
   if (!cmem->slots_valid())
     error->one(FLERR, "Pair granular/tropdem: contact memory is out of step with the neighbor list");
 
-  for (int k = 0; k < N_COUNTS; k++) ncount[k] = 0;
-
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
@@ -325,13 +322,6 @@ void PairGranularTropdem::compute(int eflag, int vflag)
         if (j < nlocal) registry_->add(j, tag[i]);
       }
       if (!res.interacting) continue;
-
-      if (j < nlocal || tag[i] < tag[j]) {
-        if (res.gap < 0.0)
-          ncount[phase == PHASE_COARSE ? N_COARSE : N_FINE]++;
-        else
-          ncount[N_FINE_GAP]++;
-      }
 
       for (int k = 0; k < 3; k++) {
         f[i][k] += res.force[k];

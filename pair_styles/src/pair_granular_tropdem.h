@@ -19,7 +19,6 @@ namespace LAMMPS_NS {
 class PairGranularTropdem : public Pair {
  public:
   enum Rule { RULE_REGISTRY = 0, RULE_COARSE = 1, RULE_FINE = 2 };
-  enum Count { N_COARSE = 0, N_FINE = 1, N_FINE_GAP = 2, N_COUNTS = 3 };
   static constexpr int NSINGLE = 20;    // extra values of single()
 
   PairGranularTropdem(class LAMMPS *);
@@ -42,8 +41,6 @@ class PairGranularTropdem : public Pair {
   class FixContactRegistry *registry();
   class FixContactMemory *contact_memory() { return cmem; }
   void request_rephase() { rephase = true; }
-  // contacts of the last force evaluation on this rank, each pair counted once
-  const bigint *counts() const { return ncount; }
   int rule() const { return phase_rule; }
   // the NSINGLE values of single() for the pair (i, j) with history slot h (nullptr: none;
   // flip: h is stored from j's side); false if the pair does not interact
@@ -62,7 +59,6 @@ class PairGranularTropdem : public Pair {
   std::vector<double> reach_tab;             // reach() per type pair, set in init_style
   class FixContactMemory *cmem;
   class FixContactRegistry *registry_;
-  bigint ncount[N_COUNTS];
 
   void allocate();
   void ensure_fixes();
