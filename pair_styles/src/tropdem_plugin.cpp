@@ -8,6 +8,7 @@
 #include "contact_registry_command.h"
 #include "fix_contact_memory.h"
 #include "fix_contact_registry.h"
+#include "fix_tropdem_cell.h"
 #include "lammps.h"
 #include "packing_command.h"
 #include "pair_granular_tropdem.h"
@@ -25,6 +26,10 @@ static Fix *memory_creator(LAMMPS *lmp, int narg, char **arg)
 static Fix *registry_creator(LAMMPS *lmp, int narg, char **arg)
 {
   return new FixContactRegistry(lmp, narg, arg);
+}
+static Fix *cell_creator(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixTropdemCell(lmp, narg, arg);
 }
 static Compute *phases_creator(LAMMPS *lmp, int narg, char **arg)
 {
@@ -70,6 +75,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "TROPDEM/REGISTRY";
   plugin.info = "tropdem registry of coarse pairs (internal, created by the pair style)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &registry_creator;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "tropdem/cell";
+  plugin.info = "tropdem loading cell: six servo/strain/volume-controlled rigid walls";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &cell_creator;
   (*reg)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -1,0 +1,111 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   tropdem — fix tropdem/cell: the loading cell of the lab tests (MODEL.md §7). Six rigid planar
+   walls normal to x, y, z bound the sample (z axial, x and y lateral). Each axis is in one mode,
+   switchable between runs with fix_modify (the wall state is kept):
+     fixed       walls do not move (oedometer lateral walls)
+     stress      PFC servo of each wall to a target normal stress (number or equal-style
+                 variable): v = alpha A (sigma_wall - sigma_target) / (sum K_n Delta t), |v| <= vmax
+     strain      constant engineering strain rate (number or variable), or an engineering strain
+                 history given by an equal-style variable; the two walls move symmetrically
+     volume      (x and y together) lateral walls follow the axial walls so that the volume stays
+                 V0 with equal lateral strain increments (undrained tests)
+   Ball–wall contact: tropdem::wall_contact_step (wall_contact.h): K_n = pi E_mod R, frictionless
+   by default, optional Coulomb friction spring whose per-atom history (6 walls x 3) follows the
+   atoms through sorting, migration and restart files.
+
+   Walls are global: every rank computes the contacts of its own atoms, adds the forces to them,
+   and the wall forces and stiffnesses are summed with MPI_Allreduce, so all ranks move the walls
+   identically. Wall forces are applied in pre_reverse (after the pair forces, before any
+   post_force fix such as fix damping/cundall, which therefore damps the total force).
+   Output: a global vector (see doc/fix_tropdem_cell.md). Wall state in restart files.
+------------------------------------------------------------------------- */
+#ifndef TROPDEM_FIX_TROPDEM_CELL_H
+#define TROPDEM_FIX_TROPDEM_CELL_H
+
+#include "fix.h"
+#include "wall_contact.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixTropdemCell : public Fix {
+ public:
+  enum Mode { FIXED = 0, STRESS = 1, STRAIN_RATE = 2, STRAIN_PATH = 3, VOLUME = 4 };
+  static constexpr int NWALL = 6;             // xlo xhi ylo yhi zlo zhi
+  static constexpr int NHIST = 3 * NWALL;     // shear spring per wall, per atom
+  static constexpr int NVECTOR = 28;
+
+  FixTropdemCell(class LAMMPS *, int, char **);
+  ~FixTropdemCell() override;
+  int setmask() override;
+  void init() override;
+  void setup_pre_reverse(int, int) override;
+  void initial_integrate(int) override;
+  void pre_reverse(int, int) override;
+  int modify_param(int, char **) override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+ private:
+  // control of one axis; `var` (without v_) replaces `value` when not empty
+  struct Axis {
+    int mode = FIXED;
+    double value = 0.0;    // stress target (Pa) or strain rate (1/s), compression positive
+    std::string var;       // equal-style variable: target, rate or strain history
+    int ivar = -1;         // resolved in init()
+  };
+  Axis axis[3];
+  double lo[3], hi[3];      // wall positions (m)
+  double vel[NWALL];        // wall velocities of the last step (m/s, along +x/+y/+z)
+  double uservo[NWALL];     // servo speeds for the next step (m/s, outwards positive)
+  double ref[3];            // reference lengths (zero strain)
+  // volume mode: V0, lateral lengths and centres when it was switched on
+  double vol0, lat0[2], latc[2];
+  bool vol_pending;         // V0 is taken at the next set-up
+  tropdem::WallLaw law;
+  double alpha, vmax, d50_user;
+  bool box_set, box_auto, check_crossing;
+  int nargs_given;          // arguments after the style (ignored when restored from restart)
+
+  // results of the last force evaluation (global, reduced over ranks)
+  double wforce[NWALL], wstiff[NWALL], wcount[NWALL];
+  double out[NVECTOR];
+  // sample properties (set-up)
+  double vsolid, rho, d50;
+
+  double **hist;    // per atom: shear spring force of each wall on the atom
+
+  int parse(int narg, char **arg, bool define);
+  int parse_axis(int narg, char **arg);
+  void set_box_auto();
+  void set_reference();
+  void take_volume_reference();
+  double length(int k) const { return hi[k] - lo[k]; }
+  double area(int k) const;
+  double evaluate(const Axis &a);
+  void resolve(Axis &a, const char *axisname);
+  void check_crossing_particles();
+  void check_box();
+  void sample_properties();
+  void wall_forces(bool advance);
+  void servo();
+  void fill_output();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
