@@ -55,6 +55,7 @@ set(TROPDEM_SOURCES
   src/compute_contact_phases.cpp
   src/compute_contact_local.cpp
   src/packing_command.cpp
+  src/json_command.cpp
   src/fix_tropdem_cell.cpp
 )
 add_library(tropdemplugin MODULE ${TROPDEM_SOURCES})

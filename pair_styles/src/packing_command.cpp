@@ -227,7 +227,7 @@ void PackingCommand::command(int narg, char **arg)
 
   int ok = 1;
   std::string summary;
-  double stats[3] = {0.0, 0.0, 0.0};    // d50 by mass, cube edge, total sphere volume
+  double stats[4] = {0.0, 0.0, 0.0, 0.0};    // d50 by mass, cube edge, sphere volume, rmin
   if (comm->me == 0) {
     Grading g;
     if (grading == "loguniform") {
@@ -332,6 +332,7 @@ void PackingCommand::command(int narg, char **arg)
         stats[0] = d50;
         stats[1] = L;
         stats[2] = vs;
+        stats[3] = 0.5 * sorted.front();
         summary = fmt::format(
             "tropdem_packing: {} spheres, d = {:.4g} .. {:.4g} m (d50 by mass {:.4g} m), cube "
             "L = {:.6g} m, solid fraction {:.4g}, {} overlapping pairs -> {}\n",
@@ -347,8 +348,9 @@ void PackingCommand::command(int narg, char **arg)
   if (ok < 0) error->all(FLERR, "tropdem_packing: cannot write file {}", file);
   if (comm->me == 0) utils::logmesg(lmp, summary);
   // for the decks: the strain rate from the inertial number needs d50
-  MPI_Bcast(stats, 3, MPI_DOUBLE, 0, world);
+  MPI_Bcast(stats, 4, MPI_DOUBLE, 0, world);
   input->variable->set(fmt::format("tropdem_d50 internal {:.17g}", stats[0]));
   input->variable->set(fmt::format("tropdem_L internal {:.17g}", stats[1]));
   input->variable->set(fmt::format("tropdem_vs internal {:.17g}", stats[2]));
+  input->variable->set(fmt::format("tropdem_rmin internal {:.17g}", stats[3]));
 }

@@ -16,7 +16,7 @@
        seed S          random seed (default 12345)
        types T         number of atom types = size classes by log d (default 1)
    Sets the internal variables tropdem_d50 (median diameter by mass, m), tropdem_L (cube edge,
-   m) and tropdem_vs (total sphere volume, m3).
+   m), tropdem_vs (total sphere volume, m3) and tropdem_rmin (smallest radius, m).
    Sampling is stratified (quantiles of the number distribution derived from the mass
    grading: number ∝ mass / d^3), positions by random sequential addition in a cube [0, L]^3.
 ------------------------------------------------------------------------- */

@@ -9,6 +9,7 @@
 #include "fix_contact_memory.h"
 #include "fix_contact_registry.h"
 #include "fix_tropdem_cell.h"
+#include "json_command.h"
 #include "lammps.h"
 #include "packing_command.h"
 #include "pair_granular_tropdem.h"
@@ -46,6 +47,10 @@ static Command *registry_command_creator(LAMMPS *lmp)
 static Command *packing_command_creator(LAMMPS *lmp)
 {
   return new PackingCommand(lmp);
+}
+static Command *json_command_creator(LAMMPS *lmp)
+{
+  return new JsonCommand(lmp);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -102,5 +107,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "tropdem_packing";
   plugin.info = "tropdem loose polydisperse packing with controlled overlaps (data file)";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &packing_command_creator;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "tropdem_json";
+  plugin.info = "tropdem flat JSON summary file from key/value pairs";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &json_command_creator;
   (*reg)(&plugin, lmp);
 }
