@@ -20,9 +20,10 @@ if [ -z "$best" ]; then
   printf "print 'ERROR: -var resume yes: no checkpoint in %s'\nquit 2\n" "$dir" > "$dir/resume.in"
   exit 0
 fi
-# thermo rows and dump frames after the checkpoint are written again by the resumed run
+# thermo rows and dump frames from the checkpoint step on are written again by the resumed run
+# (its set-up prints the row of the checkpoint step)
 if [ -f "$dir/thermo.txt" ]; then
-  awk -v s="$step" '/^#/ || $1 + 0 <= s + 0' "$dir/thermo.txt" > "$dir/thermo.txt.tmp" &&
+  awk -v s="$step" '/^#/ || $1 + 0 < s + 0' "$dir/thermo.txt" > "$dir/thermo.txt.tmp" &&
     mv "$dir/thermo.txt.tmp" "$dir/thermo.txt"
 fi
 for f in "$dir"/particles.*.dump "$dir"/contacts.*.dump; do

@@ -1,0 +1,178 @@
+"""The lab decks on the quick preset: each shows its defining property (issue 4).
+
+The quick preset is the paper's physics on 400 spheres (D_max/D_min = 4) with a larger
+inertial number (2e-3) and shorter paths, so every deck runs in seconds.
+"""
+import math
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+import tropdem_post as tp
+from decks_helpers import DECKS, deck_cmd, run_deck, summary, thermo
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """A runs folder with the default quick sample prepared once."""
+    runs = tmp_path_factory.mktemp("decks") / "runs"
+    run_deck("prepare", runs)
+    return runs
+
+
+def sample_base(runs, phase="registry", cell="walls", p0="100e3"):
+    return runs / "samples" / f"quick_{phase}_{cell}_p{p0}"
+
+
+def test_prepare_summary_matches_postprocessor(runs):
+    base = sample_base(runs)
+    s = summary(base.with_suffix(".json"))
+    assert s["N"] == 400 and s["registry_pairs"] > 0
+    assert abs(s["p"] - 1e5) / 1e5 < 0.03
+    frame = next(iter(tp.read_contacts(base.with_name(base.name + ".contacts.dump"))))
+    parts = next(iter(tp.read_particles(base.with_name(base.name + ".particles.dump"))))
+    coord = tp.coordination(parts.ids, frame)
+    counts = tp.contact_counts(frame)
+    assert counts["n_contacts_coarse"] == s["contacts_coarse"]
+    assert counts["n_contacts_fine"] == s["contacts_fine"]
+    assert counts["n_attraction"] == s["contacts_attraction"]
+    assert coord["n_rattlers"] == s["rattlers"]
+    for key in ("Z", "Z_coarse", "Z_fine", "Zm", "Zm_coarse", "Zm_fine"):
+        assert coord[key] == pytest.approx(s[key], rel=1e-8), key
+    for key, sub in (("A", frame), ("A_coarse", frame.of_phase("coarse")), ("A_fine", frame.of_phase("fine"))):
+        a = tp.anisotropy(tp.contact_fabric(sub))
+        assert a == pytest.approx(s[key], rel=1e-6, abs=1e-9), key
+    vs = np.sum(4 / 3 * np.pi * parts.radius ** 3)
+    assert s["e"] > 0 and s["fine_fraction"] == pytest.approx(
+        counts["fine_fraction"], rel=1e-8)
+
+
+def test_coarse_fraction_grows_with_overlaps(tmp_path):
+    fractions = []
+    for k, overlaps in enumerate((20, 80, 160)):
+        runs = tmp_path / f"o{overlaps}"
+        run_deck("prepare", runs, overlaps=overlaps)
+        s = summary(sample_base(runs).with_suffix(".json"))
+        fractions.append(1.0 - s["fine_fraction"])
+    assert fractions[0] < fractions[1] < fractions[2], fractions
+
+
+def test_pure_samples(tmp_path):
+    for phase in ("coarse", "fine"):
+        runs = tmp_path / phase
+        run_deck("prepare", runs, phase=phase)
+        s = summary(sample_base(runs, phase=phase).with_suffix(".json"))
+        assert s["registry_pairs"] == 0
+        if phase == "coarse":
+            assert s["contacts_fine"] == 0 and s["contacts_coarse"] > 0
+        else:
+            assert s["contacts_coarse"] == 0 and s["contacts_fine"] > 0
+
+
+def test_drained_keeps_sigma3(runs):
+    run_deck("triaxial_drained", runs)
+    t = thermo(runs / "triaxial_drained" / "thermo.txt")
+    late = t["ea"] > 0.005
+    assert t["ea"].max() == pytest.approx(0.05, rel=0.02)
+    for s in ("sxx", "syy"):
+        assert np.abs(t[s][late] / 1e5 - 1).max() < 0.03, s
+    assert t["q"].max() > 2e4
+    # the unload-reload loop at 2 % axial strain: the strain goes back by loop_depth (0.4 %)
+    k = int(np.argmax(t["ea"] > 0.0195))
+    after = t["ea"][k:]
+    assert after.min() == pytest.approx(0.016, abs=3e-4)
+    assert np.all(np.diff(after[np.argmin(after):]) > 0)     # then reloads to the end
+    # unloading: the deviator drops while the strain goes back
+    assert t["q"][k + int(np.argmin(after))] < 0.5 * t["q"][k]
+
+
+def test_undrained_and_cyclic_keep_volume(runs):
+    run_deck("triaxial_undrained", runs)
+    run_deck("cyclic", runs)
+    for name in ("triaxial_undrained", "cyclic"):
+        t = thermo(runs / name / "thermo.txt")
+        assert np.abs(t["ev"]).max() < 1e-9, name
+        assert np.ptp(t["e"]) < 1e-9 * t["e"][0], name
+    t = thermo(runs / "cyclic" / "thermo.txt")
+    assert t["cycle"].max() == pytest.approx(3.0, abs=0.02)       # quick: 3 cycles
+    assert t["ea"].max() == pytest.approx(0.005, rel=0.01)         # amplitude 0.5 %
+    assert t["ea"].min() == pytest.approx(-0.005, rel=0.01)
+    # compression peaks: one per cycle
+    peaks = np.flatnonzero((t["ea"][1:-1] > t["ea"][:-2]) & (t["ea"][1:-1] >= t["ea"][2:])
+                           & (t["ea"][1:-1] > 0.004))
+    assert len(peaks) == 3
+    # the mean effective stress degrades over the cycles (MODEL.md §9)
+    assert t["p"][-1] < 0.8 * t["p"][0]
+
+
+def test_oedometer_lateral_strain_zero_and_k0(runs):
+    run_deck("oedometer", runs)
+    t = thermo(runs / "oedometer" / "thermo.txt")
+    assert np.all(t["ex"] == 0.0) and np.all(t["ey"] == 0.0)
+    loading = (t["szz"] > 3e5) & (np.gradient(t["szz"]) > 0)
+    assert loading.sum() > 10
+    k0 = t["k0"][loading]
+    assert np.all((k0 > 0) & (k0 < 1))
+    assert t["szz"].max() > 0.8e6
+
+
+def test_resume_after_kill_gives_the_same_final_state(runs, tmp_path):
+    """Kill a drained test after its checkpoint at step 18000 (of 21588), resume it: no row or
+    frame is lost or written twice and the final state is that of an uninterrupted run.
+
+    A restarted LAMMPS run rebuilds its neighbour lists at set-up, so forces are summed in
+    another order: the continuation is exact to the printed digits for ~3000 steps, then that
+    round-off grows chaotically (faster with Cundall damping, whose sign(v) flips on it). The
+    test therefore runs without local damping and kills near the end."""
+    opts = {"damping": 0}
+    run_deck("triaxial_drained", runs, name="drained_ref", **opts)
+    cmd = deck_cmd("triaxial_drained", runs, name="drained_killed", **opts)
+    proc = subprocess.Popen(cmd, cwd=runs.parent, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.STDOUT, env={"OMP_NUM_THREADS": "1",
+                                                           "PATH": "/usr/bin:/bin"},
+                            start_new_session=True)
+    rundir = runs / "drained_killed"
+    deadline = time.time() + 300
+    while time.time() < deadline and not (rundir / "ckpt.18000.restart").exists():
+        time.sleep(0.01)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (rundir / "summary.json").exists(), "the run finished before the kill"
+    killed_rows = len(thermo(rundir / "thermo.txt")["step"])
+    run_deck("triaxial_drained", runs, name="drained_killed", resume="yes", **opts)
+    a = thermo(runs / "drained_ref" / "thermo.txt")
+    b = thermo(rundir / "thermo.txt")
+    assert killed_rows < len(b["step"])
+    assert np.array_equal(a["step"], b["step"]), "rows lost or duplicated"
+    for c in ("ea", "sxx", "szz", "q", "e"):
+        assert np.allclose(b[c], a[c], rtol=1e-6, atol=1e-9 * np.abs(a[c]).max()), c
+    frames_a = sorted(p.name for p in (runs / "drained_ref").glob("*.dump"))
+    frames_b = sorted(p.name for p in rundir.glob("*.dump"))
+    assert frames_a == frames_b
+    sa, sb = summary(runs / "drained_ref" / "summary.json"), summary(rundir / "summary.json")
+    assert sb["steps"] == sa["steps"]
+    assert sb["q"] == pytest.approx(sa["q"], rel=1e-6)
+
+
+@pytest.mark.parametrize("deck, var, value, words", [
+    ("triaxial_drained", "p0", "-100e3", "p0"),
+    ("cyclic", "amplitude", "0", "amplitude"),
+    ("triaxial_drained", "preset", "huge", "preset"),
+    ("triaxial_drained", "sample", "no_such_sample", "does not exist"),
+    ("cyclic", "cell", "box", "cell"),
+    ("triaxial_drained", "phase", "mixed", "phase"),
+])
+def test_bad_var_stops_early_with_a_message(tmp_path, deck, var, value, words):
+    t0 = time.time()
+    proc = run_deck(deck, tmp_path / "runs", check=False, **{var: value})
+    assert proc.returncode != 0
+    errors = [ln for ln in proc.stdout.splitlines() if ln.startswith("ERROR")]
+    assert errors and words in errors[0] and var in errors[0], proc.stdout[-2000:]
+    assert time.time() - t0 < 20
+    assert "Setting up Verlet run" not in proc.stdout
