@@ -176,3 +176,15 @@ def test_bad_var_stops_early_with_a_message(tmp_path, deck, var, value, words):
     assert errors and words in errors[0] and var in errors[0], proc.stdout[-2000:]
     assert time.time() - t0 < 20
     assert "Setting up Verlet run" not in proc.stdout
+
+
+def test_mu_c_search_reaches_target_void_ratio(tmp_path):
+    """-var target_e: bisection on the compaction friction until |e - target| < e_tol; each
+    trial is reported in mu_search.txt and the summary records the friction used."""
+    runs = tmp_path / "runs"
+    run_deck("prepare", runs, target_e=0.95, e_tol=0.01)
+    s = summary(sample_base(runs).with_suffix(".json"))
+    trials = (runs / "samples" / "quick_registry_walls_p100e3_prep" / "mu_search.txt").read_text()
+    assert trials.count("mu_c search: trial") >= 2
+    assert abs(s["e"] - 0.95) < 0.02            # the hold at Table 2 friction may move e a bit
+    assert 0 < s["mu_comp"] < 0.4
