@@ -16,101 +16,69 @@
 
 using namespace LAMMPS_NS;
 
-static Pair *pair_creator(LAMMPS *lmp)
+namespace {
+
+// factories with the two signatures of the plugin ABI
+template <class Style> void *make1(void *lmp)
 {
-  return new PairGranularTropdem(lmp);
+  return new Style(static_cast<LAMMPS *>(lmp));
 }
-static Fix *memory_creator(LAMMPS *lmp, int narg, char **arg)
+template <class Style> void *make3(void *lmp, int narg, char **arg)
 {
-  return new FixContactMemory(lmp, narg, arg);
+  return new Style(static_cast<LAMMPS *>(lmp), narg, arg);
 }
-static Fix *registry_creator(LAMMPS *lmp, int narg, char **arg)
-{
-  return new FixContactRegistry(lmp, narg, arg);
-}
-static Fix *cell_creator(LAMMPS *lmp, int narg, char **arg)
-{
-  return new FixTropdemCell(lmp, narg, arg);
-}
-static Compute *phases_creator(LAMMPS *lmp, int narg, char **arg)
-{
-  return new ComputeContactPhases(lmp, narg, arg);
-}
-static Compute *contact_local_creator(LAMMPS *lmp, int narg, char **arg)
-{
-  return new ComputeContactLocal(lmp, narg, arg);
-}
-static Command *registry_command_creator(LAMMPS *lmp)
-{
-  return new ContactRegistryCommand(lmp);
-}
-static Command *packing_command_creator(LAMMPS *lmp)
-{
-  return new PackingCommand(lmp);
-}
-static Command *json_command_creator(LAMMPS *lmp)
-{
-  return new JsonCommand(lmp);
-}
+
+struct Entry {
+  const char *style, *name, *info;
+  lammpsplugin_factory1 *v1;
+  lammpsplugin_factory2 *v2;
+};
+
+const Entry entries[] = {
+    {"pair", "granular/tropdem",
+     "tropdem coarse/fine contact laws (PFC rrlinear/arrlinear) with contact registry",
+     &make1<PairGranularTropdem>, nullptr},
+    {"fix", "TROPDEM/MEMORY", "tropdem per-contact history (internal, created by the pair style)",
+     nullptr, &make3<FixContactMemory>},
+    {"fix", "TROPDEM/REGISTRY",
+     "tropdem registry of coarse pairs (internal, created by the pair style)", nullptr,
+     &make3<FixContactRegistry>},
+    {"fix", "tropdem/cell", "tropdem loading cell: six servo/strain/volume-controlled rigid walls",
+     nullptr, &make3<FixTropdemCell>},
+    {"compute", "contact/phases",
+     "tropdem contact network per phase: counts, registry size, Z, Z_m, anisotropy", nullptr,
+     &make3<ComputeContactPhases>},
+    {"compute", "contact/local",
+     "tropdem one row per interacting pair: IDs, phase, gap, forces, moments, branch", nullptr,
+     &make3<ComputeContactLocal>},
+    {"command", "contact_registry",
+     "tropdem recording window and file round trip of the contact registry",
+     &make1<ContactRegistryCommand>, nullptr},
+    {"command", "tropdem_packing",
+     "tropdem loose polydisperse packing with controlled overlaps (data file)",
+     &make1<PackingCommand>, nullptr},
+    {"command", "tropdem_json", "tropdem flat JSON summary file from key/value pairs",
+     &make1<JsonCommand>, nullptr},
+};
+
+}    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto reg = (lammpsplugin_regfunc) regfunc;
-  // the running LAMMPS' own version string: the plugin is built against its headers
-  const char *version = static_cast<LAMMPS *>(lmp)->version;
-  const char *author = "tropdem developers";
   lammpsplugin_t plugin;
-
-  plugin.version = version;
-  plugin.author = author;
+  // the running LAMMPS' own version string: the plugin is built against its headers
+  plugin.version = static_cast<LAMMPS *>(lmp)->version;
+  plugin.author = "tropdem developers";
   plugin.handle = handle;
-
-  plugin.style = "pair";
-  plugin.name = "granular/tropdem";
-  plugin.info = "tropdem coarse/fine contact laws (PFC rrlinear/arrlinear) with contact registry";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "fix";
-  plugin.name = "TROPDEM/MEMORY";
-  plugin.info = "tropdem per-contact history (internal, created by the pair style)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &memory_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "TROPDEM/REGISTRY";
-  plugin.info = "tropdem registry of coarse pairs (internal, created by the pair style)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &registry_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "tropdem/cell";
-  plugin.info = "tropdem loading cell: six servo/strain/volume-controlled rigid walls";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &cell_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "compute";
-  plugin.name = "contact/phases";
-  plugin.info = "tropdem numbers of coarse and fine contacts and of registered pairs";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &phases_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "contact/local";
-  plugin.info = "tropdem one row per interacting pair: IDs, phase, gap, forces, moments, branch";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &contact_local_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "command";
-  plugin.name = "contact_registry";
-  plugin.info = "tropdem recording window and file round trip of the contact registry";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &registry_command_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "tropdem_packing";
-  plugin.info = "tropdem loose polydisperse packing with controlled overlaps (data file)";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &packing_command_creator;
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "tropdem_json";
-  plugin.info = "tropdem flat JSON summary file from key/value pairs";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &json_command_creator;
-  (*reg)(&plugin, lmp);
+  for (const Entry &e : entries) {
+    plugin.style = e.style;
+    plugin.name = e.name;
+    plugin.info = e.info;
+    if (e.v1)
+      plugin.creator.v1 = e.v1;
+    else
+      plugin.creator.v2 = e.v2;
+    (*reg)(&plugin, lmp);
+  }
 }
