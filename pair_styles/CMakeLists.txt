@@ -49,6 +49,7 @@ set(TROPDEM_SOURCES
   src/tropdem_plugin.cpp
   src/contact_params.cpp
   src/pair_granular_tropdem.cpp
+  src/fix_per_atom_records.cpp
   src/fix_contact_memory.cpp
   src/fix_contact_registry.cpp
   src/contact_registry_command.cpp

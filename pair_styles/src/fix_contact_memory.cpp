@@ -21,32 +21,18 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixContactMemory::FixContactMemory(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), list(nullptr),
-    records(narg == 4 ? utils::inumeric(FLERR, arg[3], false, lmp) : 1), nval(records.nvalue()),
-    valid(false), synced_step(-1), range(0.0)
+    FixPerAtomRecords(lmp, narg, arg, narg == 4 ? utils::inumeric(FLERR, arg[3], false, lmp) : 1),
+    list(nullptr), nval(records.nvalue()), valid(false), synced_step(-1), range(0.0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix {} command: expects one value count", style);
   if (nval <= 0) error->all(FLERR, "Illegal fix {} value count {}", style, nval);
   parity.assign(nval, 1.0);
-
-  restart_peratom = 1;
-  create_attribute = 1;
-  maxexchange_dynamic = 1;
-  maxexchange = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
-
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
   for (int k = 0; k < 3; k++) boxlo_hold[k] = boxhi_hold[k] = 0.0;
 }
 
-FixContactMemory::~FixContactMemory()
-{
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-}
+FixContactMemory::~FixContactMemory() = default;
 
 int FixContactMemory::setmask()
 {
@@ -133,11 +119,6 @@ void FixContactMemory::records_to_slots()
   }
   valid = true;
   synced_step = -1;
-}
-
-void FixContactMemory::update_exchange_size()
-{
-  maxexchange = records.max_packed_size(atom->nlocal);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -243,72 +224,8 @@ bigint FixContactMemory::nactive() const
   return n;
 }
 
-/* ----------------------------------------------------------------------
-   per-atom data: grow, copy (sorting, deletion), exchange, restart
-------------------------------------------------------------------------- */
-
-void FixContactMemory::grow_arrays(int nmax)
-{
-  records.grow(nmax);
-}
-
-void FixContactMemory::copy_arrays(int i, int j, int /*delflag*/)
-{
-  records.copy(i, j);
-  valid = false;
-}
-
-void FixContactMemory::set_arrays(int i)
-{
-  records.clear(i);
-}
-
-int FixContactMemory::pack_exchange(int i, double *buf)
-{
-  return records.pack(i, buf);
-}
-
-int FixContactMemory::unpack_exchange(int nlocal, double *buf)
-{
-  valid = false;
-  const int n = records.unpack(nlocal, buf);
-  if (n > maxexchange) maxexchange = n;
-  return n;
-}
-
-int FixContactMemory::pack_restart(int i, double *buf)
-{
-  sync_records();    // restart output during a run: records must be those of this step
-  return records.pack(i, buf);
-}
-
-void FixContactMemory::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const int n = records.unpack(nlocal, &extra[nlocal][m]);
-  if (n > maxexchange) maxexchange = n;
-  valid = false;
-}
-
-int FixContactMemory::size_restart(int i)
-{
-  sync_records();
-  return records.packed_size(i);
-}
-
-int FixContactMemory::maxsize_restart()
-{
-  // rank 0 writes this value into the file: it must be the largest over all ranks
-  sync_records();
-  int mine = records.max_packed_size(atom->nlocal), all = 0;
-  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, world);
-  return all;
-}
-
 double FixContactMemory::memory_usage()
 {
-  return records.memory_usage() + (double) values.capacity() * sizeof(double)
+  return FixPerAtomRecords::memory_usage() + (double) values.capacity() * sizeof(double)
       + (double) offset.capacity() * sizeof(size_t) + (double) xhold.capacity() * sizeof(double);
 }

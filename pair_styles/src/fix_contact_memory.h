@@ -22,14 +22,13 @@
 #ifndef TROPDEM_FIX_CONTACT_MEMORY_H
 #define TROPDEM_FIX_CONTACT_MEMORY_H
 
-#include "fix.h"
-#include "per_atom_records.h"
+#include "fix_per_atom_records.h"
 
 #include <vector>
 
 namespace LAMMPS_NS {
 
-class FixContactMemory : public Fix {
+class FixContactMemory : public FixPerAtomRecords {
  public:
   FixContactMemory(class LAMMPS *, int, char **);
   ~FixContactMemory() override;
@@ -43,15 +42,6 @@ class FixContactMemory : public Fix {
   void min_post_neighbor() override { post_neighbor(); }
   void post_run() override;
 
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
   double memory_usage() override;
 
   // used by the pair style
@@ -71,7 +61,6 @@ class FixContactMemory : public Fix {
 
  private:
   class NeighList *list;
-  tropdem::PerAtomRecords records;
   int nval;
   std::vector<double> parity;    // +1 / -1 per value: sign of the partner's copy
   std::vector<double> values;    // slot values, nval per neighbour
@@ -85,7 +74,8 @@ class FixContactMemory : public Fix {
   double boxlo_hold[3], boxhi_hold[3];
 
   void records_to_slots();
-  void update_exchange_size();
+  void records_changed() override { valid = false; }
+  void before_output() override { sync_records(); }
 };
 
 }    // namespace LAMMPS_NS

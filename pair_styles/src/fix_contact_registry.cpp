@@ -19,29 +19,13 @@
 using namespace LAMMPS_NS;
 
 FixContactRegistry::FixContactRegistry(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), records(0), recording_(false)
+    FixPerAtomRecords(lmp, narg, arg, 0), recording_(false)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix {} command: takes no arguments", style);
   restart_global = 1;
-  restart_peratom = 1;
-  create_attribute = 1;
-  maxexchange_dynamic = 1;
-  maxexchange = 1;
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
 }
 
-FixContactRegistry::~FixContactRegistry()
-{
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-}
-
-void FixContactRegistry::update_exchange_size()
-{
-  maxexchange = records.max_packed_size(atom->nlocal);
-}
+FixContactRegistry::~FixContactRegistry() = default;
 
 void FixContactRegistry::init()
 {
@@ -284,63 +268,4 @@ void FixContactRegistry::write_restart(FILE *fp)
 void FixContactRegistry::restart(char *buf)
 {
   recording_ = ((double *) buf)[0] != 0.0;
-}
-
-void FixContactRegistry::grow_arrays(int nmax)
-{
-  records.grow(nmax);
-}
-
-void FixContactRegistry::copy_arrays(int i, int j, int)
-{
-  records.copy(i, j);
-}
-
-void FixContactRegistry::set_arrays(int i)
-{
-  records.clear(i);
-}
-
-int FixContactRegistry::pack_exchange(int i, double *buf)
-{
-  return records.pack(i, buf);
-}
-
-int FixContactRegistry::unpack_exchange(int nlocal, double *buf)
-{
-  const int n = records.unpack(nlocal, buf);
-  if (n > maxexchange) maxexchange = n;
-  return n;
-}
-
-int FixContactRegistry::pack_restart(int i, double *buf)
-{
-  return records.pack(i, buf);
-}
-
-void FixContactRegistry::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  records.unpack(nlocal, &extra[nlocal][m]);
-  if (records.packed_size(nlocal) > maxexchange) maxexchange = records.packed_size(nlocal);
-}
-
-int FixContactRegistry::size_restart(int i)
-{
-  return records.packed_size(i);
-}
-
-int FixContactRegistry::maxsize_restart()
-{
-  // rank 0 writes this value into the file: it must be the largest over all ranks
-  int mine = records.max_packed_size(atom->nlocal), all = 0;
-  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, world);
-  return all;
-}
-
-double FixContactRegistry::memory_usage()
-{
-  return records.memory_usage();
 }

@@ -11,32 +11,21 @@
 #ifndef TROPDEM_FIX_CONTACT_REGISTRY_H
 #define TROPDEM_FIX_CONTACT_REGISTRY_H
 
-#include "fix.h"
-#include "per_atom_records.h"
+#include "fix_per_atom_records.h"
 
 #include <string>
 
 namespace LAMMPS_NS {
 
-class FixContactRegistry : public Fix {
+class FixContactRegistry : public FixPerAtomRecords {
  public:
   FixContactRegistry(class LAMMPS *, int, char **);
   ~FixContactRegistry() override;
   int setmask() override { return 0; }
   void init() override;
 
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
-  double memory_usage() override;
 
   bool recording() const { return recording_; }
   void start_recording();
@@ -50,7 +39,7 @@ class FixContactRegistry : public Fix {
   {
     if (records.find(i, t) >= 0) return;
     records.append(i, t);
-    if (records.packed_size(i) > maxexchange) maxexchange = records.packed_size(i);
+    note_size(i);
   }
   bigint size() const;    // global number of registered pairs
 
@@ -62,9 +51,7 @@ class FixContactRegistry : public Fix {
   void prune_missing();
 
  private:
-  tropdem::PerAtomRecords records;
   bool recording_;
-  void update_exchange_size();
   void refresh_ghosts();
 };
 
