@@ -27,6 +27,16 @@
 #define TROPDEM_CONTACT_LAW_H
 
 #include <cmath>
+#include <type_traits>
+
+// The law is evaluated inside the pair style's neighbour loop: force it inline there (a shared
+// object built with -fPIC would otherwise call it through the PLT and return the whole
+// ContactResult through memory; inlined, the fields the loop does not read are never stored).
+#if defined(__GNUC__)
+#define TROPDEM_INLINE inline __attribute__((always_inline))
+#else
+#define TROPDEM_INLINE inline
+#endif
 
 namespace tropdem {
 
@@ -44,6 +54,8 @@ struct LawParams {
   double betas = 0.0;     // shear dashpot, fraction of critical damping
   // interaction range beyond touching (m)
   double range() const { return (f0 > 0.0) ? d0 : 0.0; }
+  // does contact_step read PairState::meff?
+  bool has_dashpots() const { return betan > 0.0 || betas > 0.0; }
 };
 
 // Per-contact state carried from step to step (what the contact memory stores).
@@ -61,7 +73,8 @@ struct PairState {
   double ri, rj;      // m, radii
   double vi[3], vj[3];    // m/s, centre velocities
   double wi[3], wj[3];    // rad/s, angular velocities
-  double meff;        // kg, m_i m_j / (m_i + m_j) (only used by dashpots)
+  double meff;        // kg, m_i m_j / (m_i + m_j) (only read by dashpots: may be left unset
+                      //  when p.betan == p.betas == 0, see has_dashpots())
   // relative velocity from the full radii instead of the contact-point levers, as LAMMPS'
   // pair granular does (its shear torque still uses R - delta/2)
   bool radius_lever = false;
@@ -109,7 +122,7 @@ inline double attraction(const LawParams &p, double gap)
 
 // Turn a tangential vector stored in an earlier tangent plane into the current one, keeping
 // its magnitude (the rigid rotation of PFC/LAMMPS to first order in the normal's rotation).
-inline void rotate_into_plane(double *v, const double *n)
+TROPDEM_INLINE void rotate_into_plane(double *v, const double *n)
 {
   const double vn = dot3(v, n);
   if (vn == 0.0) return;
@@ -130,40 +143,55 @@ inline void clear_history(ContactHistory &h)
 // Does a pair at this gap interact under parameter set p? (history must be kept while true)
 inline bool in_range(const LawParams &p, double gap) { return gap < p.range() || gap < 0.0; }
 
-/* One time step of the law. With `advance` the springs take this step's increments and `h` is
-   updated in place; without it (single(), and the set-up force evaluation of a run, which must
-   reproduce the force of the step that stored the history) the stored springs are used as they
-   are and `h` is left alone. */
-inline ContactResult contact_step(const LawParams &p, const PairState &s, ContactHistory &h,
-                                  double dt, bool advance = true)
-{
-  ContactResult out;
-  out.gap = s.dist - s.ri - s.rj;
-  const double delta = -out.gap;
-  const double *n = s.n;
+// What the pair style's neighbour loop needs of a step (a subset of ContactResult).
+struct ContactForce {
+  double force[3];       // N, total force on i
+  double torque_i[3];    // N m, torque on i
+  double torque_j[3];    // N m, torque on j
+  double gap;            // m
+  bool interacting;      // any force acts
+};
 
-  out.fa = attraction(p, out.gap);
+/* One time step of the law on plain geometry: n unit normal i -> j, dist centre distance,
+   ri/rj radii, vi/vj velocities, wi/wj angular velocities (3 each), meff only read by the
+   dashpots. Writes `out`: a ContactResult gets every field, a ContactForce what the neighbour
+   loop needs (the other values are not stored). contact_step() below is the PairState form. */
+template <class Out>
+TROPDEM_INLINE void contact_eval(const LawParams &p, const double *n, double dist, double ri,
+                                 double rj, const double *vi, const double *vj, const double *wi,
+                                 const double *wj, double meff, bool radius_lever,
+                                 ContactHistory &h, double dt, bool advance, Out &out)
+{
+  constexpr bool FULL = std::is_same<Out, ContactResult>::value;
+  out.gap = dist - ri - rj;
+  const double delta = -out.gap;
+
+  const double fa = attraction(p, out.gap);
+  if constexpr (FULL) out.fa = fa;
   if (delta <= 0.0) {
     // open linear contact: springs return to zero; only attraction can act
     if (advance) clear_history(h);
-    for (int k = 0; k < 3; k++) out.force[k] = out.fa * n[k];
-    out.interacting = out.fa > 0.0;
-    return out;
+    for (int k = 0; k < 3; k++) out.force[k] = fa * n[k];
+    if constexpr (!FULL)
+      for (int k = 0; k < 3; k++) out.torque_i[k] = out.torque_j[k] = 0.0;
+    out.interacting = fa > 0.0;
+    return;
   }
   out.interacting = true;
 
-  const double kn = normal_stiffness(p, s.ri, s.rj);
-  const double ks = kn / p.kratio;
-  const double ai = s.ri - 0.5 * delta;    // centre -> contact point levers
-  const double aj = s.rj - 0.5 * delta;
-  out.fn = kn * delta;
+  const double kn = normal_stiffness(p, ri, rj);
+  const double ks = (p.kratio == 1.0) ? kn : kn / p.kratio;    // x / 1 == x: skip the division
+  const double ai = ri - 0.5 * delta;    // centre -> contact point levers
+  const double aj = rj - 0.5 * delta;
+  const double fn = kn * delta;
+  if constexpr (FULL) out.fn = fn;
 
   // velocity of j relative to i at the contact point
-  const double li = s.radius_lever ? s.ri : ai, lj = s.radius_lever ? s.rj : aj;
+  const double li = radius_lever ? ri : ai, lj = radius_lever ? rj : aj;
   double wxn_i[3], wxn_j[3], vrel[3];
-  cross3(s.wi, n, wxn_i);
-  cross3(s.wj, n, wxn_j);
-  for (int k = 0; k < 3; k++) vrel[k] = (s.vj[k] - lj * wxn_j[k]) - (s.vi[k] + li * wxn_i[k]);
+  cross3(wi, n, wxn_i);
+  cross3(wj, n, wxn_j);
+  for (int k = 0; k < 3; k++) vrel[k] = (vj[k] - lj * wxn_j[k]) - (vi[k] + li * wxn_i[k]);
   const double vn = dot3(vrel, n);    // > 0: separating
   double vt[3];
   for (int k = 0; k < 3; k++) vt[k] = vrel[k] - vn * n[k];
@@ -173,32 +201,33 @@ inline ContactResult contact_step(const LawParams &p, const PairState &s, Contac
   rotate_into_plane(fs, n);
   if (advance)
     for (int k = 0; k < 3; k++) fs[k] += ks * vt[k] * dt;
-  const double fscap = p.mu * out.fn;
+  const double fscap = p.mu * fn;
   const double fsmag = len3(fs);
   if (fsmag > fscap) {
     const double r = (fsmag > 0.0) ? fscap / fsmag : 0.0;
     for (int k = 0; k < 3; k++) fs[k] *= r;
   }
   // at the cap (a spring stored at the cap is still sliding when read back without advance)
-  out.sliding = fsmag > 0.0 && fsmag >= fscap * (1.0 - CAP_TOL);
+  const bool sliding = fsmag > 0.0 && fsmag >= fscap * (1.0 - CAP_TOL);
+  if constexpr (FULL) out.sliding = sliding;
 
   // rolling: bend part of the relative rotation of j with respect to i (no twist)
-  const double rm = s.ri * s.rj / (s.ri + s.rj);
+  const double rm = ri * rj / (ri + rj);
   const double kr = ks * rm * rm;
   double dth[3];
-  for (int k = 0; k < 3; k++) dth[k] = (s.wj[k] - s.wi[k]) * dt;
+  for (int k = 0; k < 3; k++) dth[k] = (wj[k] - wi[k]) * dt;
   const double dtw = dot3(dth, n);
   double mr[3] = {h.mr[0], h.mr[1], h.mr[2]};
   rotate_into_plane(mr, n);
   if (advance)
     for (int k = 0; k < 3; k++) mr[k] += kr * (dth[k] - dtw * n[k]);
-  const double mrcap = p.mur * out.fn * rm;
+  const double mrcap = p.mur * fn * rm;
   const double mrmag = len3(mr);
   if (mrmag > mrcap) {
     const double r = (mrmag > 0.0) ? mrcap / mrmag : 0.0;
     for (int k = 0; k < 3; k++) mr[k] *= r;
   }
-  out.rolling_slip = mrmag > 0.0 && mrmag >= mrcap * (1.0 - CAP_TOL);
+  if constexpr (FULL) out.rolling_slip = mrmag > 0.0 && mrmag >= mrcap * (1.0 - CAP_TOL);
 
   if (advance) {
     for (int k = 0; k < 3; k++) {
@@ -210,23 +239,40 @@ inline ContactResult contact_step(const LawParams &p, const PairState &s, Contac
   // optional dashpots (PFC dashpot mode 0 in the normal direction; the shear dashpot is off
   // while the contact slides so that the tangential force never exceeds the Coulomb cap)
   double fnd = 0.0, fsd[3] = {0.0, 0.0, 0.0};
-  if (p.betan > 0.0) fnd = 2.0 * p.betan * std::sqrt(s.meff * kn) * vn;
-  if (p.betas > 0.0 && !out.sliding)
-    for (int k = 0; k < 3; k++) fsd[k] = 2.0 * p.betas * std::sqrt(s.meff * ks) * vt[k];
+  if (p.betan > 0.0) fnd = 2.0 * p.betan * std::sqrt(meff * kn) * vn;
+  if (p.betas > 0.0 && !sliding)
+    for (int k = 0; k < 3; k++) fsd[k] = 2.0 * p.betas * std::sqrt(meff * ks) * vt[k];
 
+  double fst[3];
   for (int k = 0; k < 3; k++) {
-    out.fs[k] = fs[k] + fsd[k];
-    out.mr[k] = mr[k];
-    out.force[k] = (-out.fn + fnd + out.fa) * n[k] + out.fs[k];
+    fst[k] = fs[k] + fsd[k];
+    out.force[k] = (-fn + fnd + fa) * n[k] + fst[k];
   }
+  if constexpr (FULL)
+    for (int k = 0; k < 3; k++) {
+      out.fs[k] = fst[k];
+      out.mr[k] = mr[k];
+    }
 
   // torques: shear force applied at the contact point, plus the rolling couple
   double nxf[3];
-  cross3(n, out.fs, nxf);
+  cross3(n, fst, nxf);
   for (int k = 0; k < 3; k++) {
     out.torque_i[k] = ai * nxf[k] + mr[k];
     out.torque_j[k] = aj * nxf[k] - mr[k];
   }
+}
+
+/* One time step of the law. With `advance` the springs take this step's increments and `h` is
+   updated in place; without it (single(), and the set-up force evaluation of a run, which must
+   reproduce the force of the step that stored the history) the stored springs are used as they
+   are and `h` is left alone. */
+TROPDEM_INLINE ContactResult contact_step(const LawParams &p, const PairState &s,
+                                          ContactHistory &h, double dt, bool advance = true)
+{
+  ContactResult out;
+  contact_eval(p, s.n, s.dist, s.ri, s.rj, s.vi, s.vj, s.wi, s.wj, s.meff, s.radius_lever, h, dt,
+               advance, out);
   return out;
 }
 

@@ -192,11 +192,13 @@ void PairGranularTropdem::init_style()
 
   double range = 0.0;
   reach_tab.assign((size_t) (ntypes + 1) * (ntypes + 1), 0.0);
+  reach_any.assign(ntypes + 1, 0);
   for (int i = 1; i <= ntypes; i++)
     for (int j = 1; j <= ntypes; j++) {
       if (!setflag[i < j ? i : j][i < j ? j : i]) continue;
       reach_tab[(size_t) i * (ntypes + 1) + j] = reach(i, j);
       if (reach(i, j) > range) range = reach(i, j);
+      if (reach(i, j) != 0.0) reach_any[i] = 1;
     }
   cmem->set_range(range);
 }
@@ -240,8 +242,8 @@ int PairGranularTropdem::decide_phase(int i, tagint jtag) const
   }
 }
 
-void PairGranularTropdem::fill_state(int i, int j, double r, const double *del,
-                                     PairState &s) const
+inline void PairGranularTropdem::fill_state(int i, int j, double r, const double *del,
+                                            PairState &s, bool meff) const
 {
   double **v = atom->v, **omega = atom->omega;
   const double *rmass = atom->rmass;
@@ -256,25 +258,24 @@ void PairGranularTropdem::fill_state(int i, int j, double r, const double *del,
   s.dist = r;
   s.ri = atom->radius[i];
   s.rj = atom->radius[j];
-  s.meff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+  // only the dashpots read it: skip the division when they are off
+  s.meff = meff ? rmass[i] * rmass[j] / (rmass[i] + rmass[j]) : 0.0;
   s.radius_lever = radius_lever;
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   The neighbour loop. It reads the per-atom arrays through their first row (LAMMPS allocates
+   them contiguously), keeps i's force and torque in registers, walks i's history slots with a
+   pointer and tests a pair against its range before anything else: a neighbour out of range
+   costs x_j, R_j (type_j only if the type row has a range beyond contact) and the phase word
+   of its slot. The law (contact_eval, the core of contact_step) is inlined and reads v, omega
+   in place. Same floating-point operations in the same order as through fill_state() and
+   contact_step(): bitwise the same forces.
+------------------------------------------------------------------------- */
 
 void PairGranularTropdem::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-
-  double **x = atom->x, **f = atom->f, **torque = atom->torque;
-  const double *radius = atom->radius;
-  const int *type = atom->type;
-  const tagint *tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const double dt = update->dt;
-  const bool advance = !update->setupflag;
-  const bool recording = registry_->recording();
-  const bool redo = rephase;
 
   if (!cmem->slots_valid())
     error->one(FLERR, "Pair granular/tropdem: contact memory is out of step with the neighbor list");
@@ -283,23 +284,49 @@ void PairGranularTropdem::compute(int eflag, int vflag)
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  if (inum == 0) {    // no owned atoms: the per-atom arrays may not even be allocated
+    rephase = false;
+    return;
+  }
+
+  const double *const x0 = atom->x[0];
+  const double *const v0 = atom->v[0];
+  const double *const w0 = atom->omega[0];
+  const double *const rmass = atom->rmass;
+  double *const f0 = atom->f[0];
+  double *const t0 = atom->torque[0];
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const tagint *const tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const bool advance = !update->setupflag;
+  const bool recording = registry_->recording();
+  const bool redo = rephase;
+  const bool lever = radius_lever;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
+    const int jnum = numneigh[i];
+    if (jnum == 0) continue;
     const int itype = type[i];
     const double radi = radius[i];
+    const double xi[3] = {x0[3 * i], x0[3 * i + 1], x0[3 * i + 2]};
     const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
+    const double *reach_row = &reach_tab[(size_t) itype * ntp1];
+    const bool any_reach = reach_any[itype] != 0;
+    const ParamPair *prow = &params[(size_t) itype * ntp1];
+    double *h = cmem->slot(i, 0);
+    double fi[3] = {f0[3 * i], f0[3 * i + 1], f0[3 * i + 2]};
+    double ti[3] = {t0[3 * i], t0[3 * i + 1], t0[3 * i + 2]};
 
-    for (int jj = 0; jj < jnum; jj++) {
+    for (int jj = 0; jj < jnum; jj++, h += SLOT_SIZE) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      double *h = cmem->slot(i, jj);
 
       // del from i to j
-      const double del[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double del[3] = {x0[3 * j] - xi[0], x0[3 * j + 1] - xi[1], x0[3 * j + 2] - xi[2]};
       const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-      const double lim = radi + radius[j] + reach_of(itype, jtype);
+      const double lim = any_reach ? radi + radius[j] + reach_row[type[j]] : radi + radius[j];
       if (rsq >= lim * lim) {
         if (h[SLOT_PHASE] != 0.0) std::memset(h, 0, SLOT_SIZE * sizeof(double));
         continue;
@@ -310,12 +337,17 @@ void PairGranularTropdem::compute(int eflag, int vflag)
         phase = decide_phase(i, tag[j]);
         h[SLOT_PHASE] = phase;
       }
+      const LawParams &law = prow[type[j]].of(phase);
 
+      // the geometry as fill_state() gives it to contact_step(), without the copies
       const double r = sqrt(rsq);
-      PairState s;
-      fill_state(i, j, r, del, s);
-      ContactHistory *hist = reinterpret_cast<ContactHistory *>(h);
-      const ContactResult res = contact_step(pp(itype, jtype).of(phase), s, *hist, dt, advance);
+      const double rinv = 1.0 / r;
+      const double n[3] = {del[0] * rinv, del[1] * rinv, del[2] * rinv};
+      const double meff =
+          law.has_dashpots() ? rmass[i] * rmass[j] / (rmass[i] + rmass[j]) : 0.0;
+      ContactForce res;
+      contact_eval(law, n, r, radi, radius[j], v0 + 3 * i, v0 + 3 * j, w0 + 3 * i, w0 + 3 * j,
+                   meff, lever, *reinterpret_cast<ContactHistory *>(h), dt, advance, res);
 
       if (recording && res.gap < 0.0) {
         registry_->add(i, tag[j]);
@@ -324,19 +356,23 @@ void PairGranularTropdem::compute(int eflag, int vflag)
       if (!res.interacting) continue;
 
       for (int k = 0; k < 3; k++) {
-        f[i][k] += res.force[k];
-        torque[i][k] += res.torque_i[k];
+        fi[k] += res.force[k];
+        ti[k] += res.torque_i[k];
       }
       if (j < nlocal) {
         for (int k = 0; k < 3; k++) {
-          f[j][k] -= res.force[k];
-          torque[j][k] += res.torque_j[k];
+          f0[3 * j + k] -= res.force[k];
+          t0[3 * j + k] += res.torque_j[k];
         }
       }
       // LAMMPS convention: del = x_i - x_j, force on i; newton off splits ghost pairs
       if (evflag)
         ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, res.force[0], res.force[1], res.force[2], -del[0],
                      -del[1], -del[2]);
+    }
+    for (int k = 0; k < 3; k++) {
+      f0[3 * i + k] = fi[k];
+      t0[3 * i + k] = ti[k];
     }
   }
   rephase = false;
@@ -381,9 +417,9 @@ bool PairGranularTropdem::contact_values(int i, int j, const double *h, bool fli
   const double del[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
   const double r = sqrt(del[0] * del[0] + del[1] * del[1] + del[2] * del[2]);
   PairState s;
-  fill_state(i, j, r, del, s);
-  const ContactResult res =
-      contact_step(pp(atom->type[i], atom->type[j]).of(phase), s, hist, update->dt, false);
+  const LawParams &law = pp(atom->type[i], atom->type[j]).of(phase);
+  fill_state(i, j, r, del, s, law.has_dashpots());
+  const ContactResult res = contact_step(law, s, hist, update->dt, false);
   for (int k = 0; k < NSINGLE; k++) out[k] = 0.0;
   fforce = 0.0;
   if (!res.interacting) return false;

@@ -57,6 +57,7 @@ class PairGranularTropdem : public Pair {
   std::vector<tropdem::ParamPair> params;    // (ntypes+1)^2, by type pair
   std::vector<double> maxrad;                // per type
   std::vector<double> reach_tab;             // reach() per type pair, set in init_style
+  std::vector<char> reach_any;               // per type: a reach_tab entry of its row is > 0
   class FixContactMemory *cmem;
   class FixContactRegistry *registry_;
 
@@ -77,7 +78,9 @@ class PairGranularTropdem : public Pair {
     return reach_tab[(size_t) itype * ntp1 + jtype];
   }
   int decide_phase(int i, tagint jtag) const;
-  void fill_state(int i, int j, double r, const double *del, tropdem::PairState &s) const;
+  // meff: fill PairState::meff (only the dashpots read it)
+  void fill_state(int i, int j, double r, const double *del, tropdem::PairState &s,
+                  bool meff) const;
 };
 
 }    // namespace LAMMPS_NS
