@@ -291,6 +291,48 @@ def find(cases, group, model, n, p=1, neigh="multi", label=None):
     return None
 
 
+def targets_table(cases, sizes) -> list[str]:
+    """The targets of issue 6 against the measured values (markdown lines)."""
+    tgt = []
+    for n in sizes:
+        t, g = find(cases, "main", "tropdem", n), find(cases, "main", "granular", n)
+        tgt.append((f"Pair, tropdem / pair granular, N = {n}", "≤ 0.60", ratio(t, g, "pair"),
+                    ratio(t, g, "pair_cpu"), lambda v: v <= 0.60))
+        tgt.append((f"whole step, tropdem / pair granular, N = {n}", "≤ 0.75", ratio(t, g, "whole"),
+                    ratio(t, g, "whole_cpu"), lambda v: v <= 0.75))
+    for n in sorted({c.natoms for c in cases if c.group == "strong"}):
+        one = find(cases, "main", "tropdem", n)
+        two = find(cases, "strong", "tropdem", n, 2)
+        if one and two:
+            tgt.append((f"2-rank speedup (whole step), tropdem, N = {n} (median %CPU of the "
+                        f"2-rank runs {med(two, 'cpu_pct'):.0f})", "≥ 1.8",
+                        ratio(one, two, "step_ms"), float("nan"), lambda v: v >= 1.8))
+    if len(sizes) > 1:
+        for m in ("tropdem", "mixture"):
+            v = [med(find(cases, "main", m, n), "whole") for n in sizes]
+            vc = [med(find(cases, "main", m, n), "whole_cpu") for n in sizes]
+            tgt.append((f"whole step per atom-step, {TITLES[m]}, max/min over N = "
+                        f"{', '.join(map(str, sizes))}", "≤ 1.15 (±15 %)", max(v) / min(v),
+                        max(vc) / min(vc), lambda x: x <= 1.15))
+    out = ["| target | goal | wall | CPU time | met (wall) |", "|---|---|---|---|---|"]
+    for name, goal, val, valc, ok in tgt:
+        vc = "–" if valc != valc else f"{valc:.2f}"
+        out.append(f"| {name} | {goal} | {val:.2f} | {vc} | {'yes' if ok(val) else '**no**'} |")
+    return out
+
+
+def load_raw(path: Path):
+    d = json.loads(Path(path).read_text())
+    cases = []
+    for c in d["cases"]:
+        cs = Case(c["group"], c["model"], c["natoms"], Path(c["state"]), nprocs=c["nprocs"],
+                  neigh=c["neigh"], repeats=len(c["results"]))
+        cs.results = c["results"]
+        cases.append(cs)
+    states = {(m, dn): (Path(p), info) for m, dn, p, info in d["states"]}
+    return d, cases, states
+
+
 def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     sizes = sorted({c.natoms for c in cases if c.group == "main"})
     L = []
@@ -299,6 +341,10 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     w(f"Written by `bench/run_bench.py` on {t_end:%Y-%m-%d %H:%M} UTC, in "
       f"{(t_end - t_start).total_seconds() / 60:.1f} min. Command (from the repository root):\n")
     w(f"```\n{cmd}\n```\n")
+    if getattr(args, "from_raw", None):
+        again = " ".join(shlex.quote(a) for a in ["python", "bench/run_bench.py"] + sys.argv[1:])
+        w(f"This file was written again from that run's raw numbers (`{args.from_raw.name}`, "
+          f"kept in `bench/_packings/results/`, git-ignored) with\n\n```\n{again}\n```\n")
     w("## Machine\n")
     w("```")
     w(mach["cpu"])
@@ -357,33 +403,8 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
           f"{info.get('gap', '–')} | {('%.2f' % info['fine_frac']) if 'fine_frac' in info else '–'} |")
     w("")
 
-    # targets
     w("## Targets\n")
-    tgt = []
-    for n in sizes:
-        t, g = find(cases, "main", "tropdem", n), find(cases, "main", "granular", n)
-        tgt.append((f"Pair, tropdem / pair granular, N = {n}", "≤ 0.60", ratio(t, g, "pair"),
-                    ratio(t, g, "pair_cpu"), lambda v: v <= 0.60))
-        tgt.append((f"whole step, tropdem / pair granular, N = {n}", "≤ 0.75", ratio(t, g, "whole"),
-                    ratio(t, g, "whole_cpu"), lambda v: v <= 0.75))
-    for n in sorted({c.natoms for c in cases if c.group == "strong"}):
-        one = find(cases, "main", "tropdem", n)
-        two = find(cases, "strong", "tropdem", n, 2)
-        if one and two:
-            tgt.append((f"2-rank speedup (whole step), tropdem, N = {n}", "≥ 1.8",
-                        ratio(one, two, "step_ms"), float("nan"), lambda v: v >= 1.8))
-    if len(sizes) > 1:
-        for m in ("tropdem", "mixture"):
-            v = [med(find(cases, "main", m, n), "whole") for n in sizes]
-            vc = [med(find(cases, "main", m, n), "whole_cpu") for n in sizes]
-            tgt.append((f"whole step per atom-step, {TITLES[m]}, max/min over N = "
-                        f"{', '.join(map(str, sizes))}", "≤ 1.15 (±15 %)", max(v) / min(v),
-                        max(vc) / min(vc), lambda x: x <= 1.15))
-    w("| target | goal | wall | CPU time | met (wall) |")
-    w("|---|---|---|---|---|")
-    for name, goal, val, valc, ok in tgt:
-        vc = "–" if valc != valc else f"{valc:.2f}"
-        w(f"| {name} | {goal} | {val:.2f} | {vc} | {'yes' if ok(val) else '**no**'} |")
+    L.extend(targets_table(cases, sizes))
     w("")
 
     w("## 1 rank, `neighbor multi`: time per atom-step (µs)\n")
@@ -475,13 +496,30 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
           f" | {'–' if slope != slope else f'{slope:.0f}'} |")
     w("")
 
-    w("## Time to solution of the decks (pending)\n")
+    decks = HERE / "decks.md"
+    if decks.exists():
+        # measured by hand until deck_time_to_solution() below is filled in
+        w(decks.read_text().rstrip() + "\n")
+    else:
+        w("## Time to solution of the decks (pending)\n")
     w("<!-- HOOK: deck time-to-solution. The decks (decks/*.in) are being written; when their quick "
       "presets are stable, fill `DECKS` in bench/run_bench.py and implement "
       "`deck_time_to_solution()`: run each deck with `-var preset quick`, record wall time and "
       "steps, and project the paper preset's time from the measured steps per second at the "
       "paper's N and the paper preset's step count. -->")
-    w("Not measured yet: see `deck_time_to_solution()` in `bench/run_bench.py`.\n")
+    w("Not measured by `run_bench.py` yet: see `deck_time_to_solution()` in `bench/run_bench.py`"
+      + (" (the section above, `bench/decks.md`, was measured by hand)." if decks.exists() else ".")
+      + "\n")
+
+    for extra in getattr(args, "also", None) or []:
+        d2, c2, _ = load_raw(extra)
+        s2 = sorted({c.natoms for c in c2 if c.group == "main"})
+        w(f"## The targets in another full run ({d2['times'][0][:16].replace('T', ' ')} UTC, "
+          f"load average before/after {d2['loads'][0]} / {d2['loads'][1]})\n")
+        w("Same command, same build of the hot loop, a busier machine: how much the shared "
+          "machine moves the numbers, the MPI ones above all.\n")
+        L.extend(targets_table(c2, s2))
+        w("")
 
     opt = HERE / "optimisations.md"
     if opt.exists():
@@ -550,20 +588,15 @@ def main(argv=None) -> None:
     ap.add_argument("--out", type=Path, default=RESULTS)
     ap.add_argument("--from-raw", type=Path, metavar="JSON",
                     help="only write the report from the raw results of an earlier run")
+    ap.add_argument("--also", type=Path, nargs="+", metavar="JSON",
+                    help="with --from-raw: add the targets table of other runs' raw results")
     args = ap.parse_args(argv)
     RUN_DIR.mkdir(parents=True, exist_ok=True)
     if args.ab:
         ab_main(args)
         return
     if args.from_raw:
-        d = json.loads(args.from_raw.read_text())
-        cases = []
-        for c in d["cases"]:
-            cs = Case(c["group"], c["model"], c["natoms"], Path(c["state"]), nprocs=c["nprocs"],
-                      neigh=c["neigh"], repeats=len(c["results"]))
-            cs.results = c["results"]
-            cases.append(cs)
-        states = {(m, dn): (Path(p), info) for m, dn, p, info in d["states"]}
+        d, cases, states = load_raw(args.from_raw)
         t = [_dt.datetime.fromisoformat(x) for x in d["times"]]
         text = report(cases, states, args, d["machine"], t[0], t[1], d["loads"][0], d["loads"][1],
                       d["cmd"])
