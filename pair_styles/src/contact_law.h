@@ -140,9 +140,6 @@ inline void clear_history(ContactHistory &h)
   for (int k = 0; k < 3; k++) h.fs[k] = h.mr[k] = 0.0;
 }
 
-// Does a pair at this gap interact under parameter set p? (history must be kept while true)
-inline bool in_range(const LawParams &p, double gap) { return gap < p.range() || gap < 0.0; }
-
 // What the pair style's neighbour loop needs of a step (a subset of ContactResult).
 struct ContactForce {
   double force[3];       // N, total force on i

@@ -212,18 +212,6 @@ double *FixContactMemory::find_slot(int i, int j, bool &flip)
   return nullptr;
 }
 
-bigint FixContactMemory::nactive() const
-{
-  bigint n = 0;
-  for (size_t m = 0; m < values.size(); m += nval)
-    for (int k = 0; k < nval; k++)
-      if (values[m + k] != 0.0) {
-        n++;
-        break;
-      }
-  return n;
-}
-
 double FixContactMemory::memory_usage()
 {
   return FixPerAtomRecords::memory_usage() + (double) values.capacity() * sizeof(double)

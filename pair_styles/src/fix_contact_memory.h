@@ -54,8 +54,6 @@ class FixContactMemory : public FixPerAtomRecords {
   bool slots_valid() const { return valid; }
   // slot of the pair (i, j) for single(): sets flip if it is stored from j's side
   double *find_slot(int i, int j, bool &flip);
-  // number of stored (active) contacts on this rank
-  bigint nactive() const;
   // copy the slots to the per-atom records now (before output that reads them)
   void sync_records();
 

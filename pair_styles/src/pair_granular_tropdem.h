@@ -41,7 +41,6 @@ class PairGranularTropdem : public Pair {
   class FixContactRegistry *registry();
   class FixContactMemory *contact_memory() { return cmem; }
   void request_rephase() { rephase = true; }
-  int rule() const { return phase_rule; }
   // the NSINGLE values of single() for the pair (i, j) with history slot h (nullptr: none;
   // flip: h is stored from j's side); false if the pair does not interact
   bool contact_values(int i, int j, const double *h, bool flip, double *out, double &fforce) const;
