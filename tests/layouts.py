@@ -32,23 +32,22 @@ CONTACT_VALUES = tuple(c.name for c in contact_columns())
 CONTACT_DUMP_COLUMNS = ("id1", "id2") + CONTACT_VALUES
 
 
-def thermo_rows() -> dict[str, str]:
-    """The thermo row as each deck file writes it: the fix print string of lab_output.in and
-    the last-row print of lab_finish.in (LAMMPS expands $(...) when a string variable is
-    defined, so the row cannot be held in one variable: the copies are compared instead)."""
-    common = ROOT / "decks" / "common"
-    out = (common / "lab_output.in").read_text(encoding="utf-8")
-    fin = (common / "lab_finish.in").read_text(encoding="utf-8")
-    m_out = re.search(r'^fix table all print \S+ "([^"]*)"', out, re.M)
-    m_fin = re.search(r"\"print '([^']*)' append \$\{rundir\}/thermo\.txt", fin)
-    assert m_out and m_fin, "lab_output.in / lab_finish.in: no thermo row found"
-    return {"lab_output.in": m_out.group(1), "lab_finish.in": m_fin.group(1)}
+THERMO_ROW = ROOT / "decks" / "common" / "thermo_row.in"
+
+
+def thermo_row() -> list[str]:
+    """The thermo row's fields, from its one source decks/common/thermo_row.in (lab_output.in's
+    fix print and lab_finish.in's last row both include it)."""
+    text = THERMO_ROW.read_text(encoding="utf-8")
+    m = re.search(r'^\$\{row_writer\} "([^"]*)" \$\{row_to\}$', text, re.M)
+    assert m, f"{THERMO_ROW}: no thermo row"
+    return m.group(1).split()
 
 
 def thermo_title() -> list[str]:
     """The thermo table's column names: the title of lab_output.in's fix print."""
     out = (ROOT / "decks" / "common" / "lab_output.in").read_text(encoding="utf-8")
-    m = re.search(r'title "# ([^"]*)"', out)
+    m = re.search(r"title '# ([^']*)'", out)
     assert m, "lab_output.in: no title of the thermo table"
     return m.group(1).split()
 

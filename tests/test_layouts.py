@@ -1,13 +1,13 @@
 """Every copy of a layout agrees with its one source (a drift between them fails here).
 
 Contact values: pair_styles/src/contact_columns.h (read by tests/layouts.py); the thermo row:
-decks/common/lab_output.in (its title names the columns tropdem-post reads).
+decks/common/thermo_row.in (the title in lab_output.in names the columns tropdem-post reads).
 """
 from __future__ import annotations
 
 import re
 
-from layouts import (CONTACT_DUMP_COLUMNS, CONTACT_VALUES, ROOT, contact_columns, thermo_rows,
+from layouts import (CONTACT_DUMP_COLUMNS, CONTACT_VALUES, ROOT, contact_columns, thermo_row,
                      cell_enum, law_fields, table2, thermo_title)
 
 import tropdem_post.contacts as contacts
@@ -58,13 +58,18 @@ def test_compute_manual_list():
 
 
 def test_thermo_row_written_once():
-    rows = thermo_rows()
-    assert rows["lab_output.in"] == rows["lab_finish.in"], \
-        "the thermo row of lab_finish.in differs from lab_output.in's"
-    fields = rows["lab_output.in"].split()
+    fields = thermo_row()
     names = thermo_title()
     assert len(fields) == len(names) and len(set(names)) == len(names)
     assert all(f.startswith("$(") and f.endswith(")") for f in fields)
+    # the row is written in thermo_row.in only: both writers include it, no deck file copies it
+    head = " ".join(fields[:3])
+    copies = [p.relative_to(ROOT).as_posix() for p in sorted((ROOT / "decks").rglob("*.in"))
+              if head in p.read_text(encoding="utf-8")]
+    assert copies == ["decks/common/thermo_row.in"], copies
+    for writer in ("lab_output.in", "lab_finish.in"):
+        text = (ROOT / "decks" / "common" / writer).read_text(encoding="utf-8")
+        assert "include ${deckdir}/common/thermo_row.in" in text, writer
 
 
 def test_thermo_names_of_the_tests():
@@ -72,6 +77,13 @@ def test_thermo_names_of_the_tests():
     from runfolders import THERMO_COLS
     synth = THERMO_COLS.split()
     assert thermo_title()[:len(synth)] == synth
+
+
+def test_thermo_header_in_the_deck_manual():
+    text = (ROOT / "decks/README.md").read_text(encoding="utf-8")
+    m = re.search(r"`thermo\.txt` with the header\s+`# ([^`]*)`", text)
+    assert m, "decks/README.md: no thermo.txt header"
+    assert m.group(1).split() == thermo_title()
 
 
 def test_law_keywords_in_the_manual():
