@@ -171,168 +171,222 @@ double number_arg(LAMMPS *lmp, const char *key, const char *val)
   return utils::numeric(FLERR, val, false, lmp);
 }
 
-}    // namespace
-
-void PackingCommand::command(int narg, char **arg)
-{
-  if (narg < 1) error->all(FLERR, "tropdem_packing: expected 'tropdem_packing FILE n N ...'");
-  tropdem::require_si(lmp, "tropdem_packing");
-  const std::string file = arg[0];
+// the command's keywords and their defaults (pair_styles/doc/tropdem_packing.md)
+struct Options {
+  std::string file, grading = "loguniform";
   int n = 0, overlaps = 0, ntypes = 1;
   double dmin = 4e-3, ratio = 10.0, depth = 0.2, phi = 0.3, rho = 2710.0;
   bool dmin_set = false;
   uint64_t seed = 12345;
-  std::string grading = "loguniform";
+};
+
+// the spheres: diameters (largest first), radii, positions in [0, L)^3
+struct Packing {
+  std::vector<double> d, r, x;
+  double L = 0.0, vs = 0.0;    // cube edge, total sphere volume
+  int made = 0;                // overlapping pairs made
+};
+
+// 1. parse and check the keywords (arg[0] is the file)
+Options parse_options(LAMMPS *lmp, int narg, char **arg)
+{
+  Error *error = lmp->error;
+  Options o;
+  o.file = arg[0];
   for (int iarg = 1; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "tropdem_packing: missing value after '{}'", key);
     const char *val = arg[iarg + 1];
     if (key == "grading") {
-      grading = val;
+      o.grading = val;
       continue;
     }
     const double v = number_arg(lmp, key.c_str(), val);
     if (key == "n")
-      n = (int) v;
+      o.n = (int) v;
     else if (key == "dmin") {
-      dmin = v;
-      dmin_set = true;
+      o.dmin = v;
+      o.dmin_set = true;
     } else if (key == "ratio")
-      ratio = v;
+      o.ratio = v;
     else if (key == "overlaps")
-      overlaps = (int) v;
+      o.overlaps = (int) v;
     else if (key == "depth")
-      depth = v;
+      o.depth = v;
     else if (key == "fraction")
-      phi = v;
+      o.phi = v;
     else if (key == "density")
-      rho = v;
+      o.rho = v;
     else if (key == "seed")
-      seed = (uint64_t) v;
+      o.seed = (uint64_t) v;
     else if (key == "types")
-      ntypes = (int) v;
+      o.ntypes = (int) v;
     else
       error->all(FLERR,
                  "tropdem_packing: unknown keyword '{}' (expected n, grading, dmin, ratio, "
                  "overlaps, depth, fraction, density, seed, types)",
                  key);
   }
-  if (n <= 0) error->all(FLERR, "tropdem_packing: 'n' must be a positive number of spheres");
-  if (dmin <= 0.0) error->all(FLERR, "tropdem_packing: 'dmin' must be > 0");
-  if (ratio < 1.0) error->all(FLERR, "tropdem_packing: 'ratio' must be >= 1");
-  if (overlaps < 0 || 2 * overlaps > n)
+  if (o.n <= 0) error->all(FLERR, "tropdem_packing: 'n' must be a positive number of spheres");
+  if (o.dmin <= 0.0) error->all(FLERR, "tropdem_packing: 'dmin' must be > 0");
+  if (o.ratio < 1.0) error->all(FLERR, "tropdem_packing: 'ratio' must be >= 1");
+  if (o.overlaps < 0 || 2 * o.overlaps > o.n)
     error->all(FLERR, "tropdem_packing: 'overlaps' must be between 0 and n/2");
-  if (depth <= 0.0 || depth >= 1.0) error->all(FLERR, "tropdem_packing: 'depth' must be in (0, 1)");
-  if (phi <= 0.0 || phi > 0.45)
+  if (o.depth <= 0.0 || o.depth >= 1.0)
+    error->all(FLERR, "tropdem_packing: 'depth' must be in (0, 1)");
+  if (o.phi <= 0.0 || o.phi > 0.45)
     error->all(FLERR, "tropdem_packing: 'fraction' must be in (0, 0.45] (random addition)");
-  if (rho <= 0.0) error->all(FLERR, "tropdem_packing: 'density' must be > 0");
-  if (ntypes < 1) error->all(FLERR, "tropdem_packing: 'types' must be >= 1");
+  if (o.rho <= 0.0) error->all(FLERR, "tropdem_packing: 'density' must be > 0");
+  if (o.ntypes < 1) error->all(FLERR, "tropdem_packing: 'types' must be >= 1");
+  return o;
+}
+
+// 2. sample the diameters from the grading curve (largest first), size the cube
+Packing sample(Error *error, const Options &o)
+{
+  Grading g;
+  if (o.grading == "loguniform") {
+    g.logd = {std::log10(o.dmin), std::log10(o.dmin * o.ratio)};
+    g.finer = {0.0, 100.0};
+  } else {
+    g = read_grading(error, o.grading);
+    if (o.dmin_set || o.ratio != 10.0) {    // rescale the curve in log d onto [dmin, dmin ratio]
+      const double lo = g.logd.front(), span = g.logd.back() - lo;
+      for (double &x : g.logd)
+        x = std::log10(o.dmin) + (x - lo) / (span > 0 ? span : 1.0) * std::log10(o.ratio);
+    }
+  }
+  Packing p;
+  p.d = sample_diameters(g, o.n);
+  std::sort(p.d.begin(), p.d.end(), std::greater<double>());    // place the big ones first
+  p.r.resize(o.n);
+  for (int i = 0; i < o.n; i++) {
+    p.r[i] = 0.5 * p.d[i];
+    p.vs += M_PI / 6.0 * p.d[i] * p.d[i] * p.d[i];
+  }
+  p.L = std::cbrt(p.vs / o.phi);
+  p.x.assign(3 * (size_t) o.n, 0.0);
+  return p;
+}
+
+// 3. random sequential addition: each sphere at the first random position where it overlaps
+// no sphere placed before; false if one finds no place
+bool place(Packing &p, Grid &grid, std::vector<double> &placed_r, Rng &rng)
+{
+  const int n = (int) p.r.size();
+  const double L = p.L, rmax = p.r[0];
+  for (int i = 0; i < n; i++) {
+    bool done = false;
+    for (int attempt = 0; attempt < 100000 && !done; attempt++) {
+      double xi[3] = {rng.uniform() * L, rng.uniform() * L, rng.uniform() * L};
+      if (!overlaps_any(grid, p.x, placed_r, xi, p.r[i], rmax, -1, -1)) {
+        for (int k = 0; k < 3; k++) p.x[3 * i + k] = xi[k];
+        placed_r[i] = p.r[i];
+        grid.add(i, xi);
+        done = true;
+      }
+    }
+    if (!done) return false;
+  }
+  return true;
+}
+
+// 4. deliberate overlaps: move sphere i against a partner j (depth of the smaller radius),
+// each sphere in one pair at most, no other pair overlapping; false if one cannot be made
+bool overlap(Packing &p, Grid &grid, const std::vector<double> &placed_r, Rng &rng,
+             const Options &o)
+{
+  const int n = (int) p.r.size();
+  const double L = p.L, rmax = p.r[0];
+  const std::vector<double> &r = p.r;
+  std::vector<double> &x = p.x;
+  std::vector<char> used(n, 0);
+  for (int k = 0; k < o.overlaps; k++) {
+    bool done = false;
+    for (int attempt = 0; attempt < 10000 && !done; attempt++) {
+      const int i = rng.below(n), j = rng.below(n);
+      if (i == j || used[i] || used[j]) continue;
+      const double delta = o.depth * std::min(r[i], r[j]);
+      double u[3], norm = 0.0;
+      for (int m = 0; m < 3; m++) {
+        u[m] = rng.uniform() - 0.5;
+        norm += u[m] * u[m];
+      }
+      norm = std::sqrt(norm);
+      if (norm < 1e-3) continue;
+      double xi[3];
+      for (int m = 0; m < 3; m++) {
+        xi[m] = x[3 * j + m] + (r[i] + r[j] - delta) * u[m] / norm;
+        xi[m] -= L * std::floor(xi[m] / L);
+      }
+      if (overlaps_any(grid, x, placed_r, xi, r[i], rmax, i, j)) continue;
+      grid.remove(i, &x[3 * i]);
+      for (int m = 0; m < 3; m++) x[3 * i + m] = xi[m];
+      grid.add(i, xi);
+      used[i] = used[j] = 1;
+      p.made++;
+      done = true;
+    }
+    if (!done) return false;
+  }
+  return true;
+}
+
+// 5. the data file (atom_style sphere, box [0, L]^3; atom type = size class in log d)
+bool write_data(const Packing &p, const Options &o)
+{
+  FILE *fp = fopen(o.file.c_str(), "w");
+  if (!fp) return false;
+  const int n = (int) p.d.size();
+  const double lo = std::log10(p.d.back()), hi = std::log10(p.d.front());
+  fmt::print(fp,
+             "tropdem_packing n {} dmin {} ratio {} overlaps {} depth {} fraction {} seed {}\n\n"
+             "{} atoms\n{} atom types\n\n0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\n"
+             "Atoms # sphere\n\n",
+             n, o.dmin, o.ratio, p.made, o.depth, o.phi, o.seed, n, o.ntypes, p.L, p.L, p.L);
+  for (int i = 0; i < n; i++) {
+    int t = 1;
+    if (o.ntypes > 1 && hi > lo)
+      t = 1 + std::min(o.ntypes - 1, (int) ((std::log10(p.d[i]) - lo) / (hi - lo) * o.ntypes));
+    fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, t, p.d[i], o.rho,
+               p.x[3 * i], p.x[3 * i + 1], p.x[3 * i + 2]);
+  }
+  fclose(fp);
+  return true;
+}
+
+}    // namespace
+
+void PackingCommand::command(int narg, char **arg)
+{
+  if (narg < 1) error->all(FLERR, "tropdem_packing: expected 'tropdem_packing FILE n N ...'");
+  tropdem::require_si(lmp, "tropdem_packing");
+  const Options o = parse_options(lmp, narg, arg);
 
   int ok = 1;
   std::string summary;
   double stats[4] = {0.0, 0.0, 0.0, 0.0};    // d50 by mass, cube edge, sphere volume, rmin
   if (comm->me == 0) {
-    Grading g;
-    if (grading == "loguniform") {
-      g.logd = {std::log10(dmin), std::log10(dmin * ratio)};
-      g.finer = {0.0, 100.0};
-    } else {
-      g = read_grading(error, grading);
-      if (dmin_set || ratio != 10.0) {    // rescale the curve in log d onto [dmin, dmin ratio]
-        const double lo = g.logd.front(), span = g.logd.back() - lo;
-        for (double &x : g.logd)
-          x = std::log10(dmin) + (x - lo) / (span > 0 ? span : 1.0) * std::log10(ratio);
-      }
-    }
-    std::vector<double> d = sample_diameters(g, n);
-    std::sort(d.begin(), d.end(), std::greater<double>());    // place the big ones first
-    std::vector<double> r(n);
-    double vs = 0.0;
-    for (int i = 0; i < n; i++) {
-      r[i] = 0.5 * d[i];
-      vs += M_PI / 6.0 * d[i] * d[i] * d[i];
-    }
-    const double L = std::cbrt(vs / phi), rmax = r[0];
-    Rng rng(seed);
-    Grid grid(L, 2.0 * rmax);
-    std::vector<double> x(3 * (size_t) n, 0.0);
-    std::vector<double> placed_r(n, 0.0);
-    for (int i = 0; i < n && ok; i++) {
-      bool done = false;
-      for (int attempt = 0; attempt < 100000 && !done; attempt++) {
-        double xi[3] = {rng.uniform() * L, rng.uniform() * L, rng.uniform() * L};
-        if (!overlaps_any(grid, x, placed_r, xi, r[i], rmax, -1, -1)) {
-          for (int k = 0; k < 3; k++) x[3 * i + k] = xi[k];
-          placed_r[i] = r[i];
-          grid.add(i, xi);
-          done = true;
-        }
-      }
-      if (!done) ok = 0;
-    }
-    // deliberate overlaps: move sphere i against a partner j, each sphere in one pair at most
-    std::vector<char> used(n, 0);
-    int made = 0;
-    for (int k = 0; k < overlaps && ok; k++) {
-      bool done = false;
-      for (int attempt = 0; attempt < 10000 && !done; attempt++) {
-        const int i = rng.below(n), j = rng.below(n);
-        if (i == j || used[i] || used[j]) continue;
-        const double delta = depth * std::min(r[i], r[j]);
-        double u[3], norm = 0.0;
-        for (int m = 0; m < 3; m++) {
-          u[m] = rng.uniform() - 0.5;
-          norm += u[m] * u[m];
-        }
-        norm = std::sqrt(norm);
-        if (norm < 1e-3) continue;
-        double xi[3];
-        for (int m = 0; m < 3; m++) {
-          xi[m] = x[3 * j + m] + (r[i] + r[j] - delta) * u[m] / norm;
-          xi[m] -= L * std::floor(xi[m] / L);
-        }
-        if (overlaps_any(grid, x, placed_r, xi, r[i], rmax, i, j)) continue;
-        grid.remove(i, &x[3 * i]);
-        for (int m = 0; m < 3; m++) x[3 * i + m] = xi[m];
-        grid.add(i, xi);
-        used[i] = used[j] = 1;
-        made++;
-        done = true;
-      }
-      if (!done) ok = 0;
-    }
-
-    if (ok) {
-      FILE *fp = fopen(file.c_str(), "w");
-      if (!fp) {
-        ok = -1;
-      } else {
-        const double lo = std::log10(d.back()), hi = std::log10(d.front());
-        fmt::print(fp,
-                   "tropdem_packing n {} dmin {} ratio {} overlaps {} depth {} fraction {} seed {}\n\n"
-                   "{} atoms\n{} atom types\n\n0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\n"
-                   "Atoms # sphere\n\n",
-                   n, dmin, ratio, made, depth, phi, seed, n, ntypes, L, L, L);
-        for (int i = 0; i < n; i++) {
-          int t = 1;
-          if (ntypes > 1 && hi > lo)
-            t = 1 + std::min(ntypes - 1, (int) ((std::log10(d[i]) - lo) / (hi - lo) * ntypes));
-          fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, t, d[i], rho,
-                     x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-        }
-        fclose(fp);
-        std::vector<double> sorted(d.begin(), d.end());
-        std::sort(sorted.begin(), sorted.end());
-        const double d50 = tropdem::d50_by_mass(sorted);
-        stats[0] = d50;
-        stats[1] = L;
-        stats[2] = vs;
-        stats[3] = 0.5 * sorted.front();
-        summary = fmt::format(
-            "tropdem_packing: {} spheres, d = {:.4g} .. {:.4g} m (d50 by mass {:.4g} m), cube "
-            "L = {:.6g} m, solid fraction {:.4g}, {} overlapping pairs -> {}\n",
-            n, sorted.front(), sorted.back(), d50, L, phi, made, file);
-      }
+    Packing p = sample(error, o);
+    Rng rng(o.seed);
+    Grid grid(p.L, 2.0 * p.r[0]);
+    std::vector<double> placed_r(o.n, 0.0);
+    if (!place(p, grid, placed_r, rng) || !overlap(p, grid, placed_r, rng, o))
+      ok = 0;
+    else if (!write_data(p, o))
+      ok = -1;
+    else {
+      std::vector<double> sorted(p.d.begin(), p.d.end());
+      std::sort(sorted.begin(), sorted.end());
+      const double d50 = tropdem::d50_by_mass(sorted);
+      stats[0] = d50;
+      stats[1] = p.L;
+      stats[2] = p.vs;
+      stats[3] = 0.5 * sorted.front();
+      summary = fmt::format(
+          "tropdem_packing: {} spheres, d = {:.4g} .. {:.4g} m (d50 by mass {:.4g} m), cube "
+          "L = {:.6g} m, solid fraction {:.4g}, {} overlapping pairs -> {}\n",
+          o.n, sorted.front(), sorted.back(), d50, p.L, o.phi, p.made, o.file);
     }
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
@@ -340,7 +394,7 @@ void PackingCommand::command(int narg, char **arg)
     error->all(FLERR,
                "tropdem_packing: could not place all spheres or overlaps; lower 'fraction' or "
                "'overlaps'");
-  if (ok < 0) error->all(FLERR, "tropdem_packing: cannot write file {}", file);
+  if (ok < 0) error->all(FLERR, "tropdem_packing: cannot write file {}", o.file);
   if (comm->me == 0) utils::logmesg(lmp, summary);
   // for the decks: the strain rate from the inertial number needs d50
   MPI_Bcast(stats, 4, MPI_DOUBLE, 0, world);
