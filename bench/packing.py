@@ -8,10 +8,10 @@ curve that is a straight line of % finer by mass against log D, i.e. number dens
 Eq. 2 stiffness K_n = E π r² / (R_i + R_j) of every pair: the "same physics" comparison is
 exact, not approximate.
 
-Two stages:
-1. a loose, non-overlapping random cloud at solid fraction ``PHI_LOOSE`` (random sequential
-   addition, largest spheres first, a uniform grid of cells for the overlap checks; fixed
-   seed), written as a LAMMPS data file;
+Two stages, in one LAMMPS run:
+1. a loose, non-overlapping random cloud at solid fraction ``PHI_LOOSE``: the plugin's
+   ``tropdem_packing`` with ``classes NCLASS`` (the discrete log-uniform grading above, type =
+   class; random sequential addition, largest spheres first; fixed seed), a LAMMPS data file;
 2. LAMMPS compresses the periodic box isotropically (``fix deform``, COMPRESS_STEPS) to
    φ = 0.63 with the coarse law (compaction friction ``MU_COMPACT``, ``MUR_COMPACT``, Cundall
    damping), relaxes it at constant volume (Table 2 friction, RELAX_STEPS, Cundall plus a
@@ -51,87 +51,16 @@ def class_diameters(nclass: int = NCLASS) -> np.ndarray:
     return DMIN * (DMAX / DMIN) ** (np.arange(nclass) / (nclass - 1))
 
 
-def class_counts(n: int, nclass: int = NCLASS) -> np.ndarray:
-    """Numbers of spheres per class: equal mass per class, N_k ∝ D_k⁻³ (largest remainder)."""
-    d = class_diameters(nclass)
-    w = d ** -3.0
-    exact = n * w / w.sum()
-    counts = np.floor(exact).astype(int)
-    for k in np.argsort(-(exact - counts))[: n - counts.sum()]:
-        counts[k] += 1
-    return counts
-
-
-def solid_volume(n: int) -> float:
-    d = class_diameters()
-    return float(np.sum(class_counts(n) * np.pi / 6.0 * d ** 3))
-
-
-def box_length(n: int, phi: float) -> float:
-    return (solid_volume(n) / phi) ** (1.0 / 3.0)
-
-
-def loose_cloud(n: int, phi: float = PHI_LOOSE, seed: int = SEED):
-    """Random sequential addition in a periodic cube; returns (pos, radius, type, L)."""
-    rng = np.random.default_rng(seed)
-    d = class_diameters()
-    counts = class_counts(n)
-    types = np.repeat(np.arange(1, NCLASS + 1), counts)[::-1]    # largest first
-    radius = 0.5 * d[types - 1]
-    L = box_length(n, phi)
-    # cells of side >= the smallest diameter; a sphere is registered in every cell its
-    # bounding box touches, so a query only looks at the cells of its own bounding box
-    nc = max(1, int(L / DMIN))
-    h = L / nc
-    cells: dict[tuple[int, int, int], list[int]] = {}
-    pos = np.zeros((n, 3))
-
-    def cell_range(p, r):
-        lo = np.floor((p - r) / h).astype(int)
-        hi = np.floor((p + r) / h).astype(int)
-        return [(a % nc, b % nc, c % nc) for a in range(lo[0], hi[0] + 1)
-                for b in range(lo[1], hi[1] + 1) for c in range(lo[2], hi[2] + 1)]
-
-    for m in range(n):
-        r = radius[m]
-        for _attempt in range(100000):
-            p = rng.uniform(0.0, L, 3)
-            keys = cell_range(p, r)
-            cand = set()
-            for k in keys:
-                cand.update(cells.get(k, ()))
-            if cand:
-                idx = np.fromiter(cand, dtype=int)
-                dd = pos[idx] - p
-                dd -= L * np.round(dd / L)
-                if np.any((dd ** 2).sum(1) < (radius[idx] + r) ** 2):
-                    continue
-            pos[m] = p
-            for k in keys:
-                cells.setdefault(k, []).append(m)
-            break
-        else:
-            raise RuntimeError(f"could not place sphere {m} (radius {r}); lower phi")
-    return pos, radius, types, L
-
-
-def write_data(path: Path, pos, radius, types, L: float, vel=None) -> Path:
-    n = len(pos)
-    pos, radius, L = np.asarray(pos, float).tolist(), np.asarray(radius, float).tolist(), float(L)
-    vel = None if vel is None else np.asarray(vel, float).tolist()
-    out = [f"tropdem benchmark packing\n\n{n} atoms\n{NCLASS} atom types\n\n"]
-    for ax in "xyz":
-        out.append(f"0 {L!r} {ax}lo {ax}hi\n")
-    out.append("\nAtoms # sphere\n\n")
-    for m in range(n):
-        out.append(f"{m + 1} {int(types[m])} {2 * radius[m]!r} {DENSITY} "
-                   f"{pos[m][0]!r} {pos[m][1]!r} {pos[m][2]!r}\n")
-    if vel is not None:
-        out.append("\nVelocities\n\n")
-        for m in range(n):
-            out.append(f"{m + 1} {vel[m][0]!r} {vel[m][1]!r} {vel[m][2]!r} 0 0 0\n")
-    Path(path).write_text("".join(out))
-    return Path(path)
+def type_diameters(path: Path) -> dict[int, set[float]]:
+    """The diameters of each atom type in a packing data file."""
+    lines = Path(path).read_text().splitlines()
+    n = int(next(ln.split()[0] for ln in lines if ln.strip().endswith("atoms")))
+    k = next(i for i, ln in enumerate(lines) if ln.startswith("Atoms"))
+    out: dict[int, set[float]] = {}
+    for ln in lines[k + 2:k + 2 + n]:
+        w = ln.split()
+        out.setdefault(int(w[1]), set()).add(float(w[2]))
+    return out
 
 
 COMPRESS = """
@@ -141,6 +70,10 @@ atom_modify map array
 boundary p p p
 neighbor 1.0e-3 multi
 comm_modify mode multi vel yes
+tropdem_packing {loose} n {n} grading loguniform dmin {dmin!r} ratio {ratio!r} classes {nclass} &
+  fraction {phi_loose} density {density} seed {seed}
+# the edge of the cube at solid fraction {phi}
+variable L equal (v_tropdem_vs/{phi})^(1.0/3.0)
 read_data {loose}
 pair_style granular/tropdem phase coarse
 pair_coeff * * coarse mu {mu} mur {mur}
@@ -153,7 +86,7 @@ compute ke all ke
 compute rke all erotate/sphere
 thermo_style custom step atoms vol press c_ph[1] c_ke c_rke
 thermo 5000
-fix shrink all deform 1 x final 0 {L} y final 0 {L} z final 0 {L} remap x
+fix shrink all deform 1 x final 0 $(v_L:%.17g) y final 0 $(v_L:%.17g) z final 0 $(v_L:%.17g) remap x
 run {compress}
 unfix shrink
 pair_coeff * * coarse mu 0.4 mur 0.7
@@ -177,21 +110,25 @@ def make_packing(n: int, seed: int = SEED, nprocs: int = 1, log=print) -> Path:
     if out.exists():
         return out
     PACK_DIR.mkdir(parents=True, exist_ok=True)
-    log(f"packing N={n}: random cloud at phi={PHI_LOOSE} ...")
-    pos, radius, types, _ = loose_cloud(n, PHI_LOOSE, seed)
+    log(f"packing N={n}: random cloud at phi={PHI_LOOSE} (tropdem_packing), compressed to "
+        f"phi={PHI} in LAMMPS ...")
     loose = PACK_DIR / f"loose_N{n}_s{seed}.data"
-    write_data(loose, pos, radius, types, box_length(n, PHI_LOOSE))
-    L = box_length(n, PHI)
-    log(f"packing N={n}: compressing to phi={PHI} (L = {L * 1e3:.2f} mm) in LAMMPS ...")
     tmp = out.with_suffix(".tmp")
     d = class_diameters()
     m0 = float(DENSITY * math.pi / 6.0 * d[0] ** 3)
     scale = " ".join(f"scale {k + 1} {float(d[k] / d[0]) ** 3!r}" for k in range(1, NCLASS))
-    script = COMPRESS.format(loose=loose.name, mu=MU_COMPACT, mur=MUR_COMPACT,
-                             gamma=repr(m0 / TAU), scale=scale, dt=DT, L=repr(L),
-                             compress=COMPRESS_STEPS, relax=RELAX_STEPS, out=tmp.name)
+    script = COMPRESS.format(loose=loose.name, n=n, dmin=DMIN, ratio=DMAX / DMIN, nclass=NCLASS,
+                             phi_loose=PHI_LOOSE, density=DENSITY, seed=seed, phi=PHI,
+                             mu=MU_COMPACT, mur=MUR_COMPACT, gamma=repr(m0 / TAU), scale=scale,
+                             dt=DT, compress=COMPRESS_STEPS, relax=RELAX_STEPS, out=tmp.name)
     res = run_lammps(script, PACK_DIR, nprocs=nprocs, name=f"in.pack_N{n}")
     (PACK_DIR / f"log.pack_N{n}").write_text(res.output)
+    # the classes the plugin wrote are those the pair lines of cases.py give stiffnesses for
+    got = type_diameters(loose)
+    want = {k + 1: {float(dk)} for k, dk in enumerate(d)}
+    if got != {k: v for k, v in want.items() if k in got}:
+        raise RuntimeError(f"{loose}: the diameters of the types {got} are not "
+                           f"class_diameters() {want}")
     tmp.rename(out)
     loose.unlink()
     return out

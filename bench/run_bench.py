@@ -46,7 +46,7 @@ sys.path.insert(0, str(HERE))
 
 from cases import MODELS, SKIN, script  # noqa: E402
 from lmp import run_lammps  # noqa: E402
-from packing import PACK_DIR, PHI, box_length, make_packing, packing_path  # noqa: E402
+from packing import PACK_DIR, PHI, make_packing, packing_path, read_packing  # noqa: E402
 from states import replicated_packing, settled_state  # noqa: E402
 
 ROOT = HERE.parent
@@ -368,7 +368,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     w(f"- Packings (`bench/packing.py`): periodic cube, solid fraction {PHI}, 8 size classes "
       "(atom types) with diameters log-spaced from 4 to 40 mm and equal solid mass per class "
       "(uniform % finer by mass in log D; number of spheres ∝ D⁻³), random cloud at φ = 0.30 "
-      "(fixed seed), compressed by `fix deform` with the coarse law (μ = 0.4, μ_r = 0.7 during "
+      "(`tropdem_packing ... classes 8`, fixed seed), compressed by `fix deform` with the coarse law (μ = 0.4, μ_r = 0.7 during "
       "compaction) and Cundall damping, relaxed at constant volume. Every class has one diameter, "
       "so pair granular's per-type-pair `hooke` stiffness is exactly Eq. 2 for every pair.")
     w("- Each model starts from its own settled state (`bench/states.py`): the packing run "
@@ -399,7 +399,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     for (model, dname), (p, info) in sorted(states.items(), key=lambda kv: (kv[1][1]["atoms"], kv[0][0])):
         n = info["atoms"]
         m = re.search(r"pack_N(\d+)_s\d+(?:_rep(\d+)x(\d+)x(\d+))?", dname)
-        base = box_length(int(m.group(1)), PHI) * 1e3
+        base = float(read_packing(packing_path(int(m.group(1))))[3][0]) * 1e3
         rep = [int(g) for g in m.groups()[1:]] if m.group(2) else [1, 1, 1]
         box = " × ".join(f"{base * k:.1f}" for k in rep) if rep != [1, 1, 1] else f"{base:.1f}³"
         w(f"| {n} | {box} | {TITLES[model]} | {info['press'] / 1e3:.0f} | "

@@ -174,15 +174,16 @@ double number_arg(LAMMPS *lmp, const char *key, const char *val)
 // the command's keywords and their defaults (pair_styles/doc/tropdem_packing.md)
 struct Options {
   std::string file, grading = "loguniform";
-  int n = 0, overlaps = 0, ntypes = 1;
+  int n = 0, overlaps = 0, ntypes = 1, classes = 0;
   double dmin = 4e-3, ratio = 10.0, depth = 0.2, phi = 0.3, rho = 2710.0;
-  bool dmin_set = false;
+  bool dmin_set = false, types_set = false;
   uint64_t seed = 12345;
 };
 
-// the spheres: diameters (largest first), radii, positions in [0, L)^3
+// the spheres: diameters (largest first), radii, atom types, positions in [0, L)^3
 struct Packing {
   std::vector<double> d, r, x;
+  std::vector<int> type;
   double L = 0.0, vs = 0.0;    // cube edge, total sphere volume
   int made = 0;                // overlapping pairs made
 };
@@ -219,12 +220,15 @@ Options parse_options(LAMMPS *lmp, int narg, char **arg)
       o.rho = v;
     else if (key == "seed")
       o.seed = (uint64_t) v;
-    else if (key == "types")
+    else if (key == "types") {
       o.ntypes = (int) v;
+      o.types_set = true;
+    } else if (key == "classes")
+      o.classes = (int) v;
     else
       error->all(FLERR,
                  "tropdem_packing: unknown keyword '{}' (expected n, grading, dmin, ratio, "
-                 "overlaps, depth, fraction, density, seed, types)",
+                 "overlaps, depth, fraction, density, seed, types, classes)",
                  key);
   }
   if (o.n <= 0) error->all(FLERR, "tropdem_packing: 'n' must be a positive number of spheres");
@@ -238,11 +242,20 @@ Options parse_options(LAMMPS *lmp, int narg, char **arg)
     error->all(FLERR, "tropdem_packing: 'fraction' must be in (0, 0.45] (random addition)");
   if (o.rho <= 0.0) error->all(FLERR, "tropdem_packing: 'density' must be > 0");
   if (o.ntypes < 1) error->all(FLERR, "tropdem_packing: 'types' must be >= 1");
+  if (o.classes < 0) error->all(FLERR, "tropdem_packing: 'classes' must be >= 0");
+  if (o.classes > 0) {
+    if (o.grading != "loguniform")
+      error->all(FLERR, "tropdem_packing: 'classes' needs 'grading loguniform'");
+    if (o.types_set && o.ntypes != o.classes)
+      error->all(FLERR, "tropdem_packing: with 'classes' the atom type is the class: 'types' "
+                        "must be left out or equal 'classes'");
+    o.ntypes = o.classes;
+  }
   return o;
 }
 
-// 2. sample the diameters from the grading curve (largest first), size the cube
-Packing sample(Error *error, const Options &o)
+// stratified diameters of the grading curve (loguniform or a table), largest first
+std::vector<double> sample_continuous(Error *error, const Options &o)
 {
   Grading g;
   if (o.grading == "loguniform") {
@@ -256,9 +269,58 @@ Packing sample(Error *error, const Options &o)
         x = std::log10(o.dmin) + (x - lo) / (span > 0 ? span : 1.0) * std::log10(o.ratio);
     }
   }
+  std::vector<double> d = sample_diameters(g, o.n);
+  std::sort(d.begin(), d.end(), std::greater<double>());    // place the big ones first
+  return d;
+}
+
+// the discrete log-uniform grading: K diameters dmin ratio^(k/(K-1)), equal solid mass in
+// each class (numbers proportional to d^-3, rounded by largest remainder), largest first;
+// type = class (1: the smallest)
+void sample_classes(const Options &o, std::vector<double> &d, std::vector<int> &type)
+{
+  const int K = o.classes;
+  std::vector<double> dk(K), exact(K);
+  double wsum = 0.0;
+  for (int k = 0; k < K; k++) {
+    dk[k] = (K > 1) ? o.dmin * std::pow(o.ratio, (double) k / (K - 1)) : o.dmin;
+    wsum += 1.0 / (dk[k] * dk[k] * dk[k]);
+  }
+  std::vector<int> count(K);
+  int left = o.n;
+  for (int k = 0; k < K; k++) {
+    exact[k] = o.n / (dk[k] * dk[k] * dk[k]) / wsum;
+    count[k] = (int) std::floor(exact[k]);
+    left -= count[k];
+  }
+  std::vector<int> order(K);
+  for (int k = 0; k < K; k++) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return exact[a] - count[a] > exact[b] - count[b];
+  });
+  for (int m = 0; m < left; m++) count[order[m % K]]++;
+  for (int k = K - 1; k >= 0; k--) {
+    d.insert(d.end(), count[k], dk[k]);
+    type.insert(type.end(), count[k], k + 1);
+  }
+}
+
+// 2. sample the diameters from the grading curve (largest first), their atom types, the cube
+Packing sample(Error *error, const Options &o)
+{
   Packing p;
-  p.d = sample_diameters(g, o.n);
-  std::sort(p.d.begin(), p.d.end(), std::greater<double>());    // place the big ones first
+  if (o.classes > 0)
+    sample_classes(o, p.d, p.type);
+  else {
+    p.d = sample_continuous(error, o);
+    // atom type: size class in log d (for neighbor multi)
+    const double lo = std::log10(p.d.back()), hi = std::log10(p.d.front());
+    p.type.assign(o.n, 1);
+    for (int i = 0; i < o.n; i++)
+      if (o.ntypes > 1 && hi > lo)
+        p.type[i] =
+            1 + std::min(o.ntypes - 1, (int) ((std::log10(p.d[i]) - lo) / (hi - lo) * o.ntypes));
+  }
   p.r.resize(o.n);
   for (int i = 0; i < o.n; i++) {
     p.r[i] = 0.5 * p.d[i];
@@ -332,25 +394,22 @@ bool overlap(Packing &p, Grid &grid, const std::vector<double> &placed_r, Rng &r
   return true;
 }
 
-// 5. the data file (atom_style sphere, box [0, L]^3; atom type = size class in log d)
+// 5. the data file (atom_style sphere, box [0, L]^3)
 bool write_data(const Packing &p, const Options &o)
 {
   FILE *fp = fopen(o.file.c_str(), "w");
   if (!fp) return false;
   const int n = (int) p.d.size();
-  const double lo = std::log10(p.d.back()), hi = std::log10(p.d.front());
+  const std::string classes = o.classes > 0 ? fmt::format(" classes {}", o.classes) : "";
   fmt::print(fp,
-             "tropdem_packing n {} dmin {} ratio {} overlaps {} depth {} fraction {} seed {}\n\n"
+             "tropdem_packing n {} dmin {} ratio {} overlaps {} depth {} fraction {} seed {}{}\n\n"
              "{} atoms\n{} atom types\n\n0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\n"
              "Atoms # sphere\n\n",
-             n, o.dmin, o.ratio, p.made, o.depth, o.phi, o.seed, n, o.ntypes, p.L, p.L, p.L);
-  for (int i = 0; i < n; i++) {
-    int t = 1;
-    if (o.ntypes > 1 && hi > lo)
-      t = 1 + std::min(o.ntypes - 1, (int) ((std::log10(p.d[i]) - lo) / (hi - lo) * o.ntypes));
-    fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, t, p.d[i], o.rho,
+             n, o.dmin, o.ratio, p.made, o.depth, o.phi, o.seed, classes, n, o.ntypes, p.L, p.L,
+             p.L);
+  for (int i = 0; i < n; i++)
+    fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, p.type[i], p.d[i], o.rho,
                p.x[3 * i], p.x[3 * i + 1], p.x[3 * i + 2]);
-  }
   fclose(fp);
   return true;
 }

@@ -15,6 +15,8 @@
        density RHO     grain density, kg/m3 (default 2710)
        seed S          random seed (default 12345)
        types T         number of atom types = size classes by log d (default 1)
+       classes K       K discrete diameters, equal mass each (grading loguniform), type =
+                       class (default 0: continuous)
    Sets the internal variables tropdem_d50 (median diameter by mass, m), tropdem_L (cube edge,
    m), tropdem_vs (total sphere volume, m3) and tropdem_rmin (smallest radius, m).
    Sampling is stratified (quantiles of the number distribution derived from the mass
