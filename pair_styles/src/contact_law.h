@@ -83,7 +83,7 @@ struct LawParams {
 #undef TROPDEM_LAW_FIELD_DECL
   // interaction range beyond touching (m)
   double range() const { return (f0 > 0.0) ? d0 : 0.0; }
-  // does contact_step read PairState::meff?
+  // does the law read PairView::meff?
   bool has_dashpots() const { return betan > 0.0 || betas > 0.0; }
 };
 
@@ -110,7 +110,29 @@ struct PairState {
   // m/s, affine relative velocity of j with respect to i from a deforming box whose atoms are
   // remapped by position (fix deform remap x): L (x_j - x_i), L the box's velocity gradient
   double vbox[3] = {0.0, 0.0, 0.0};
+
+  struct PairView view() const;
 };
+
+/* The pair as the law reads it (contact_eval): the fields of PairState, the vectors by
+   pointer, so that the neighbour loop can point into LAMMPS' v and omega rows instead of
+   copying them (PairState::view() points into the state's own arrays). vbox: nullptr for
+   none. */
+struct PairView {
+  const double *n;                 // unit normal i -> j
+  double dist;                     // m, centre distance
+  double ri, rj;                   // m, radii
+  const double *vi, *vj;           // m/s, centre velocities
+  const double *wi, *wj;           // rad/s, angular velocities
+  double meff;                     // kg (read by the dashpots only)
+  bool radius_lever;               // PairState::radius_lever
+  const double *vbox;              // m/s, PairState::vbox, or nullptr
+};
+
+inline PairView PairState::view() const
+{
+  return PairView{n, dist, ri, rj, vi, vj, wi, wj, meff, radius_lever, vbox};
+}
 
 // Everything a step of the law produces (also what single() reports).
 struct ContactResult {
@@ -181,21 +203,22 @@ struct ContactForce {
   bool interacting;      // any force acts
 };
 
-/* One time step of the law on plain geometry: n unit normal i -> j, dist centre distance,
-   ri/rj radii, vi/vj velocities, wi/wj angular velocities (3 each), meff only read by the
-   dashpots, vbox (nullptr: none) the affine relative velocity of j with respect to i that the
-   velocities do not carry (PairState::vbox): it enters the relative velocity at the contact
-   point, hence the shear increment and the dashpots; the rolling increment is built from the
-   angular velocities only, which a box remap does not change. Writes `out`: a ContactResult gets every field, a ContactForce what the neighbour
-   loop needs (the other values are not stored). contact_step() below is the PairState form. */
+/* One time step of the law for the pair `s` (PairView): the affine relative velocity s.vbox
+   (nullptr: none), which the velocities do not carry (PairState::vbox), enters the relative
+   velocity at the contact point, hence the shear increment and the dashpots; the rolling
+   increment is built from the angular velocities only, which a box remap does not change.
+   Writes `out`: a ContactResult gets every field, a ContactForce what the neighbour loop needs
+   (the other values are not stored). contact_step() below is the PairState form. */
 template <class Out>
-TROPDEM_INLINE void contact_eval(const LawParams &p, const double *n, double dist, double ri,
-                                 double rj, const double *vi, const double *vj, const double *wi,
-                                 const double *wj, double meff, bool radius_lever,
-                                 ContactHistory &h, double dt, bool advance, Out &out,
-                                 const double *vbox = nullptr)
+TROPDEM_INLINE void contact_eval(const LawParams &p, const PairView &s, ContactHistory &h,
+                                 double dt, bool advance, Out &out)
 {
   constexpr bool FULL = std::is_same<Out, ContactResult>::value;
+  const double *const n = s.n;
+  const double dist = s.dist, ri = s.ri, rj = s.rj, meff = s.meff;
+  const double *const vi = s.vi, *const vj = s.vj, *const wi = s.wi, *const wj = s.wj;
+  const double *const vbox = s.vbox;
+  const bool radius_lever = s.radius_lever;
   out.gap = dist - ri - rj;
   const double delta = -out.gap;
 
@@ -306,8 +329,7 @@ TROPDEM_INLINE ContactResult contact_step(const LawParams &p, const PairState &s
                                           ContactHistory &h, double dt, bool advance = true)
 {
   ContactResult out;
-  contact_eval(p, s.n, s.dist, s.ri, s.rj, s.vi, s.vj, s.wi, s.wj, s.meff, s.radius_lever, h, dt,
-               advance, out, s.vbox);
+  contact_eval(p, s.view(), h, dt, advance, out);
   return out;
 }
 

@@ -358,8 +358,8 @@ inline void PairGranularTropdem::fill_state(int i, int j, double r, const double
    them contiguously), keeps i's force and torque in registers, walks i's history slots with a
    pointer and tests a pair against its range before anything else: a neighbour out of range
    costs x_j, R_j (type_j only if the type row has a range beyond contact) and the phase word
-   of its slot. The law (contact_eval, the core of contact_step) is inlined and reads v, omega
-   in place. Same floating-point operations in the same order as through fill_state() and
+   of its slot. The law (contact_eval, the core of contact_step) is inlined; its PairView
+   points into v and omega in place. Same floating-point operations in the same order as through fill_state() and
    contact_step(): bitwise the same forces.
 ------------------------------------------------------------------------- */
 
@@ -438,10 +438,10 @@ void PairGranularTropdem::compute(int eflag, int vflag)
           law.has_dashpots() ? rmass[i] * rmass[j] / (rmass[i] + rmass[j]) : 0.0;
       double vb[3];
       const bool boxed = affine_on && box_velocity(i, j, del, vb);
+      const PairView pair{n, r, radi, radius[j], v0 + 3 * i, v0 + 3 * j, w0 + 3 * i, w0 + 3 * j,
+                          meff, lever, boxed ? vb : nullptr};
       ContactForce res;
-      contact_eval(law, n, r, radi, radius[j], v0 + 3 * i, v0 + 3 * j, w0 + 3 * i, w0 + 3 * j,
-                   meff, lever, *reinterpret_cast<ContactHistory *>(h), dt, advance, res,
-                   boxed ? vb : nullptr);
+      contact_eval(law, pair, *reinterpret_cast<ContactHistory *>(h), dt, advance, res);
 
       if (recording && res.gap < 0.0) {
         registry_->add(i, tag[j]);
