@@ -140,10 +140,10 @@ double periodic_dist(const double *a, const double *b, double L)
 bool overlaps_any(const Grid &grid, const std::vector<double> &x, const std::vector<double> &r,
                   const double *xi, double ri, double rmax, int skip1, int skip2)
 {
-  const int reach = (int) std::ceil((ri + rmax) / grid.cell);
+  const int ncell = (int) std::ceil((ri + rmax) / grid.cell);    // cells a neighbour may be away
   int c0[3];
   for (int k = 0; k < 3; k++) c0[k] = std::min(grid.nc - 1, std::max(0, (int) (xi[k] / grid.cell)));
-  const int span = std::min(reach, (grid.nc - 1) / 2);
+  const int span = std::min(ncell, (grid.nc - 1) / 2);
   for (int a = -span; a <= span; a++)
     for (int b = -span; b <= span; b++)
       for (int c = -span; c <= span; c++) {
@@ -155,7 +155,7 @@ bool overlaps_any(const Grid &grid, const std::vector<double> &x, const std::vec
           if (periodic_dist(xi, &x[3 * j], grid.L) < ri + r[j]) return true;
         }
       }
-  if (reach > span) {    // box smaller than the stencil: brute force
+  if (ncell > span) {    // box smaller than the stencil: brute force
     for (size_t j = 0; j < r.size(); j++) {
       if ((int) j == skip1 || (int) j == skip2 || r[j] == 0.0) continue;
       if (periodic_dist(xi, &x[3 * j], grid.L) < ri + r[j]) return true;
