@@ -55,6 +55,7 @@ set(TROPDEM_SOURCES
   src/contact_registry_command.cpp
   src/compute_contact_phases.cpp
   src/compute_contact_local.cpp
+  src/compute_tropdem_stress.cpp
   src/packing_command.cpp
   src/json_command.cpp
   src/fix_tropdem_cell.cpp

@@ -7,6 +7,7 @@ def test_styles_are_registered(tmp_path):
     out = proc.stdout
     for style in ("pair style plugin granular/tropdem",
                   "compute style plugin contact/phases",
+                  "compute style plugin tropdem/stress",
                   "fix style plugin TROPDEM/MEMORY",
                   "fix style plugin TROPDEM/REGISTRY",
                   "fix style plugin tropdem/stop"):

@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 #include "fix_tropdem_cell.h"
 #include "requirements.h"
+#include "stress_state.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -33,7 +34,7 @@ void FixTropdemCell::fill_output()
   }
   const double vol = len[0] * len[1] * len[2];
   const double vref = ref[0] * ref[1] * ref[2];
-  const double p = (sig[0] + sig[1] + sig[2]) / 3.0;
+  const double p = tropdem::mean_stress(sig);
   double rate = 0.0;
   for (int k = 0; k < 3; k++)
     rate = std::max(rate, std::fabs(vel[2 * k + 1] - vel[2 * k]) / len[k]);
@@ -49,8 +50,8 @@ void FixTropdemCell::fill_output()
   out[OUT_VOLUME] = vol;
   out[OUT_E] = vsolid > 0.0 ? vol / vsolid - 1.0 : 0.0;
   out[OUT_P] = p;
-  out[OUT_Q] = sig[2] - 0.5 * (sig[0] + sig[1]);
-  out[OUT_INUM] = (p > 0.0 && rho > 0.0) ? rate * d50 * sqrt(rho / p) : 0.0;
+  out[OUT_Q] = tropdem::deviator_stress(sig);
+  out[OUT_INUM] = tropdem::inertial_number(rate, d50, rho, p);
   out[OUT_EX] = eps[0];
   out[OUT_EY] = eps[1];
   double nc = 0.0;

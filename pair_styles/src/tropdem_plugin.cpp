@@ -5,6 +5,7 @@
 
 #include "compute_contact_local.h"
 #include "compute_contact_phases.h"
+#include "compute_tropdem_stress.h"
 #include "contact_registry_command.h"
 #include "error.h"
 #include "fix_contact_memory.h"
@@ -65,6 +66,9 @@ const Entry entries[] = {
     {"compute", "contact/local",
      "tropdem one row per interacting pair: IDs, phase, gap, forces, moments, branch", nullptr,
      &make3<ComputeContactLocal>},
+    {"compute", "tropdem/stress",
+     "tropdem periodic cell state: stresses, p', q, inertial number from a pressure compute",
+     nullptr, &make3<ComputeTropdemStress>},
     {"command", "contact_registry",
      "tropdem recording window and file round trip of the contact registry",
      &make1<ContactRegistryCommand>, nullptr},
