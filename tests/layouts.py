@@ -82,3 +82,25 @@ def cell_enum(name: str) -> dict[str, int]:
     assert m, f"{CELL_HEADER}: no enum {name}"
     body = re.sub(r"//[^\n]*", "", m.group(1))
     return {k: int(v) for k, v in re.findall(r"(\w+)\s*=\s*(\d+)", body)}
+
+
+PHASES_HEADER = ROOT / "pair_styles" / "src" / "compute_contact_phases.h"
+
+
+class PhaseValue(NamedTuple):
+    id: str
+    name: str
+    unit: str
+    meaning: str
+
+
+def phase_values() -> list[PhaseValue]:
+    """compute contact/phases' global vector, in order, from TROPDEM_PHASE_VALUES of
+    pair_styles/src/compute_contact_phases.h (c_ph[N] is entry N - 1)."""
+    text = PHASES_HEADER.read_text(encoding="utf-8")
+    m = re.search(r"#define TROPDEM_PHASE_VALUES\(X\)(.*?)\n\n", text, re.S)
+    assert m, f"{PHASES_HEADER}: no TROPDEM_PHASE_VALUES"
+    body = m.group(1).replace("\\\n", " ")
+    rows = re.findall(r'X\((\w+),\s*"([^"]*)",\s*"([^"]*)",\s*((?:"[^"]*"\s*)+)\)', body)
+    assert rows, f"{PHASES_HEADER}: TROPDEM_PHASE_VALUES has no entries"
+    return [PhaseValue(i, n, u, "".join(re.findall(r'"([^"]*)"', mean))) for i, n, u, mean in rows]

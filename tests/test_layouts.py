@@ -1,14 +1,15 @@
 """Every copy of a layout agrees with its one source (a drift between them fails here).
 
 Contact values: pair_styles/src/contact_columns.h (read by tests/layouts.py); the thermo row:
-decks/common/thermo_row.in (the title in lab_output.in names the columns tropdem-post reads).
+decks/common/thermo_row.in (the title in lab_output.in names the columns tropdem-post reads);
+compute contact/phases' vector: TROPDEM_PHASE_VALUES of pair_styles/src/compute_contact_phases.h.
 """
 from __future__ import annotations
 
 import re
 
 from layouts import (CONTACT_DUMP_COLUMNS, CONTACT_VALUES, ROOT, contact_columns, thermo_row,
-                     cell_enum, law_fields, table2, thermo_title)
+                     cell_enum, law_fields, phase_values, table2, thermo_title)
 
 import tropdem_post.contacts as contacts
 
@@ -163,3 +164,73 @@ def test_cell_per_atom_columns_in_the_decks():
     from tropdem_post.stress import WALL_CONTACTS, WALL_FORCE, WALL_VIRIAL
     assert [names[first + k] for k in range(pa["NPERATOM"])] == \
         [*WALL_FORCE, *WALL_VIRIAL, WALL_CONTACTS]
+
+
+# the decks' summary keys (summary.in, lab_finish.in) of compute contact/phases' values
+PHASE_SUMMARY_KEYS = {"contacts_coarse": "nc", "contacts_fine": "nf", "contacts_attraction": "ngap",
+                      "registry_pairs": "nreg", "rattlers": "nr", "fine_fraction": "fine_fraction",
+                      "Z": "z", "Z_coarse": "zc", "Z_fine": "zf", "Zm": "zm", "Zm_coarse": "zmc",
+                      "Zm_fine": "zmf", "A": "a", "A_coarse": "ac", "A_fine": "af"}
+# deck variables made of them
+PHASE_DECK_VARIABLES = {"f_trial": ["fine_fraction"], "ncontact": ["nc", "nf"]}
+C_PH = re.compile(r"c_ph\[(\d+)\]")
+
+
+def test_phase_table_is_read():
+    vals = phase_values()
+    assert len(vals) == 17 and vals[0].name == "nc" and vals[-1].name == "fine_fraction"
+    assert len({v.name for v in vals}) == len(vals) and len({v.id for v in vals}) == len(vals)
+    src = (ROOT / "pair_styles/src/compute_contact_phases.cpp").read_text(encoding="utf-8")
+    assert not re.search(r"vector\[\d", src), "compute_contact_phases.cpp: vector filled by number"
+    filled = set(re.findall(r"vector\[(PH_\w+)\]", src))
+    for first in ("PH_Z", "PH_ZM"):    # all / coarse / fine in a loop (static_assert: consecutive)
+        assert f"vector[{first} + k]" in src
+        filled |= {first, first + "C", first + "F"}
+    assert filled == {f"PH_{v.id}" for v in vals}
+
+
+def test_phase_values_in_the_thermo_row():
+    names = [v.name for v in phase_values()]
+    used = 0
+    for field, title in zip(thermo_row(), thermo_title()):
+        m = C_PH.search(field)
+        if m:
+            used += 1
+            assert names[int(m.group(1)) - 1] == title, f"thermo column {title!r} reads {field}"
+    assert used == 10
+
+
+def test_phase_values_in_the_decks():
+    """Every c_ph[N] of the decks outside the thermo row is checked: a summary key, a named
+    variable or a log-only thermo_style column."""
+    names = [v.name for v in phase_values()]
+    checked = 0
+    for path in sorted((ROOT / "decks").rglob("*.in")):
+        if path.name == "thermo_row.in":
+            continue
+        for line in path.read_text(encoding="utf-8").splitlines():
+            if "c_ph[" not in line or line.lstrip().startswith("#"):
+                continue
+            where = f"{path.relative_to(ROOT)}: {line.strip()}"
+            idx = [int(k) for k in C_PH.findall(line)]
+            assert all(1 <= k <= len(names) for k in idx), where
+            keyed = re.findall(r"(\w+) \$\(c_ph\[(\d+)\]", line)
+            var = re.match(r"\s*variable\s+(\w+)\s+equal", line)
+            if var:
+                assert [names[k - 1] for k in idx] == PHASE_DECK_VARIABLES[var.group(1)], where
+            elif keyed:
+                assert len(keyed) == len(idx), where
+                for key, k in keyed:
+                    assert PHASE_SUMMARY_KEYS[key] == names[int(k) - 1], where
+            else:    # the log's thermo columns, named c_ph[N] there
+                assert "thermo_style custom" in line, f"unchecked use of c_ph: {where}"
+            checked += len(idx)
+    assert checked >= 25
+
+
+def test_phase_manual_table():
+    text = (ROOT / "pair_styles/doc/compute_contact_phases.md").read_text(encoding="utf-8")
+    rows = re.findall(r"^\| (\d+) \| `(\w+)` \| (.*?) \| (\S+) \|$", text, re.M)
+    assert [(int(k), n, mean, u) for k, n, mean, u in rows] == [
+        (k + 1, v.name, v.meaning, v.unit) for k, v in enumerate(phase_values())]
+    assert f"A global vector of {len(rows)} values" in text

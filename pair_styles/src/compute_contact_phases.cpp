@@ -23,8 +23,6 @@
 using namespace LAMMPS_NS;
 using namespace tropdem;
 
-static constexpr int NVEC = 17;
-
 ComputeContactPhases::ComputeContactPhases(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), pair(nullptr), cell(nullptr)
 {
@@ -32,10 +30,10 @@ ComputeContactPhases::ComputeContactPhases(LAMMPS *lmp, int narg, char **arg) :
   tropdem::require_spheres(lmp, "compute contact/phases", true);
   tropdem::require_pair(lmp, "compute contact/phases");
   vector_flag = 1;
-  size_vector = NVEC;
+  size_vector = NPHASE_VALUES;
   extvector = 0;
-  vector = new double[NVEC];
-  for (int k = 0; k < NVEC; k++) vector[k] = 0.0;
+  vector = new double[NPHASE_VALUES];
+  for (int k = 0; k < NPHASE_VALUES; k++) vector[k] = 0.0;
 }
 
 ComputeContactPhases::~ComputeContactPhases()
@@ -127,20 +125,20 @@ void ComputeContactPhases::compute_vector()
   const double nc = all[0], nf = all[1], n = all[3], nr = all[4];
   double fab_all[3];
   for (int k = 0; k < 3; k++) fab_all[k] = all[5 + k] + all[8 + k];
-  vector[0] = nc;
-  vector[1] = nf;
-  vector[2] = all[2];
-  vector[3] = nreg;
-  vector[4] = reg->recording() ? 1.0 : 0.0;
-  vector[5] = n;
-  vector[6] = nr;
-  const double counts[3] = {nc + nf, nc, nf};
+  vector[PH_NC] = nc;
+  vector[PH_NF] = nf;
+  vector[PH_NGAP] = all[2];
+  vector[PH_NREG] = nreg;
+  vector[PH_RECORDING] = reg->recording() ? 1.0 : 0.0;
+  vector[PH_N] = n;
+  vector[PH_NR] = nr;
+  const double counts[3] = {nc + nf, nc, nf};    // all, coarse, fine
   for (int k = 0; k < 3; k++) {
-    vector[7 + k] = (n > 0.0) ? 2.0 * counts[k] / n : 0.0;
-    vector[10 + k] = (n - nr > 0.0) ? 2.0 * counts[k] / (n - nr) : 0.0;
+    vector[PH_Z + k] = (n > 0.0) ? 2.0 * counts[k] / n : 0.0;
+    vector[PH_ZM + k] = (n - nr > 0.0) ? 2.0 * counts[k] / (n - nr) : 0.0;
   }
-  vector[13] = anisotropy(fab_all);
-  vector[14] = anisotropy(&all[5]);
-  vector[15] = anisotropy(&all[8]);
-  vector[16] = (nc + nf > 0.0) ? nf / (nc + nf) : 0.0;
+  vector[PH_A] = anisotropy(fab_all);
+  vector[PH_AC] = anisotropy(&all[5]);
+  vector[PH_AF] = anisotropy(&all[8]);
+  vector[PH_FINE_FRACTION] = (nc + nf > 0.0) ? nf / (nc + nf) : 0.0;
 }
