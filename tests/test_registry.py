@@ -21,10 +21,11 @@ import numpy as np
 import pytest
 
 from lmprun import error_line, read_atom_dump, read_local_dump, run_lmp
+from packings import DENSITY, write_data
 
 E_COARSE, E_FINE = 370e6, 30e6
 F0, D0 = 1.5, 0.5e-3
-RHO = 2710.0
+RHO = DENSITY     # kg/m3, as the data files of tests/packings.py
 DT = 1e-6
 SKIN = 1.0e-3          # > D0 (required) and > the margins used below
 
@@ -495,19 +496,6 @@ def gaps(x, r, L):
     return g
 
 
-def write_data(path, x, r, v, L):
-    with open(path, "w") as f:
-        f.write(f"tropdem registry test packing\n\n{len(x)} atoms\n1 atom types\n\n")
-        for ax in "xyz":
-            f.write(f"0 {L:.17g} {ax}lo {ax}hi\n")
-        f.write("\nAtoms # sphere\n\n")
-        for k in range(len(x)):
-            f.write(f"{k + 1} 1 {2 * r[k]:.17g} {RHO} {x[k, 0]:.17g} {x[k, 1]:.17g} {x[k, 2]:.17g}\n")
-        f.write("\nVelocities\n\n")
-        for k in range(len(x)):
-            f.write(f"{k + 1} {v[k, 0]:.17g} {v[k, 1]:.17g} {v[k, 2]:.17g} 0 0 0\n")
-
-
 def periodic_preamble(data):
     return f"""
 units si
@@ -550,7 +538,7 @@ def atoms_frame(path):
 def packing(tmp_path_factory):
     d = tmp_path_factory.mktemp("packing")
     x, r, v, L = make_packing()
-    write_data(d / "pack.data", x, r, v, L)
+    write_data(d / "pack.data", x, r, np.ones(len(x), dtype=int), (L, L, L), vel=v)
     return d, x, r, v, L
 
 
