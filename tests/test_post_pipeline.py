@@ -11,6 +11,8 @@ import pytest
 
 from tropdem_post import cli, read_contacts, read_particles
 from tropdem_post.network import network_segments
+from tropdem_post import plots
+from tropdem_post.errors import InputError
 from tropdem_post.plots import make_plot
 
 S0, R, FRAMES = 1e-3, 0.52e-3, 4        # lattice spacing, radius (m)
@@ -125,6 +127,34 @@ def test_plotted_curve_is_the_table(run_dir):
     lines = make_plot("zm-ea", [("run", df)]).axes[0].get_lines()
     assert [ln.get_label() for ln in lines] == ["coarse", "fine"]
     assert np.allclose(lines[1].get_ydata(), df["Zm_fine"])
+
+
+def test_pure_sample_draws_the_phases_it_has():
+    """All coarse (no fine contact in any row) and all fine: the per-phase figures draw the
+    phases that exist and the legend names the absent one; the thermo's 0 of an empty phase is
+    not drawn as a curve. A table without any data for the figure is still an error."""
+    ea = np.linspace(0, 0.1, 6)
+    coarse = pd.DataFrame({"ea": ea, "th_nc": 50, "th_nf": 0, "th_a": 0.1 * ea, "th_ac": 0.1 * ea,
+                           "th_af": 0.0, "th_zmc": 3.0, "th_zmf": 0.0})
+    fine = pd.DataFrame({"ea": ea, "th_nc": 0, "th_nf": 80, "th_a": -ea, "th_ac": 0.0,
+                         "th_af": -ea, "th_zmc": 0.0, "th_zmf": 4.0})
+    mix = coarse.assign(th_nf=30, th_af=0.5 * ea, th_zmf=2.0)
+    runs = [("all coarse", coarse), ("all fine", fine), ("mixture", mix)]
+    assert plots.absent_phases("a-ea", coarse) == ["fine"]
+    assert plots.absent_phases("zm-ea", fine) == ["coarse"] and plots.absent_phases("a-ea", mix) == []
+    for kind, per_run in (("a-ea", (2, 2, 3)), ("zm-ea", (1, 1, 2))):
+        assert plots.available(kind, runs)
+        meta = plots.figure_metadata(make_plot(kind, runs))["axes"][0]
+        assert len(meta["lines"]) == sum(per_run)
+        assert "all coarse (no fine contacts)" in meta["legend"]
+        assert "all fine (no coarse contacts)" in meta["legend"] and "mixture" in meta["legend"]
+    lines = make_plot("a-ea", [("all fine", fine)]).axes[0].get_lines()
+    assert [ln.get_label() for ln in lines] == ["all", "fine"]
+    assert np.allclose(lines[1].get_ydata(), -100 * ea / 100)
+    empty = pd.DataFrame({"ea": ea, "th_nc": 0, "th_nf": 0, "q": 1.0})
+    assert not plots.available("a-ea", [("none", empty)])
+    with pytest.raises(InputError):
+        make_plot("a-ea", [("none", empty)])
 
 
 def cyclic_thermo(path, cycles=3, per_quarter=5):

@@ -43,8 +43,8 @@ def expected(groups: list[str]) -> dict[str, int]:
     runs = {r for g in groups for r in CONFIG["groups"][g]["runs"]}
     samples = {CONFIG["runs"][r]["sample"] for r in runs} | {
         s for g in groups for s in CONFIG["groups"][g].get("samples", [])}
-    return {"sample": len(samples), "lab": len(runs), "table": len(runs),
-            "figures": len(groups), "section": len(groups)}
+    return {"sample": len(samples), "lab": len(runs), "figures": len(groups),
+            "section": len(groups)}
 
 
 def dry_all(workdir: Path, level: str) -> None:
@@ -189,7 +189,7 @@ def test_quick_cyclic_group_end_to_end(tmp_path):
     figs = [tmp_path / ln.split("\t")[0] for ln in (out / "fig19" / "figures.txt").read_text().splitlines()]
     assert len(figs) == 3 and all(Path(f).read_bytes()[:4] == b"\x89PNG" for f in figs)
     for f in figs:                                              # linked from the report
-        assert f"fig19/{Path(f).name}" in rep
+        assert f"fig19/plots/{Path(f).name}" in rep
     # p'/p0 at the end of each run, from its own thermo table
     for key in CONFIG["groups"]["19"]["runs"]:
         t = np.loadtxt(tmp_path / "runs" / "quick" / f"quick_{key}" / "thermo.txt")
@@ -197,3 +197,46 @@ def test_quick_cyclic_group_end_to_end(tmp_path):
         assert f"{t[-1, 7] / t[0, 7]:.3f}" in sec
     again = snakemake(tmp_path, "--config", "level=quick", "fig=19")
     assert "Nothing to be done" in again.stdout
+
+
+@pytest.mark.slow
+def test_level_comparison_quick_stand_in(tmp_path):
+    """The level comparison (rule levels, compare_levels) with two quick-preset levels standing
+    in for paper and fast: 'not run' while the reference level's run is missing; once it is
+    there, the cheaper level's REPORT.md is made again and has q and εv of both runs at the
+    strains, read here from their own thermo tables, and their differences."""
+    cfg = tmp_path / "levels.yaml"
+    cfg.write_text(yaml.safe_dump({
+        "levels": {"qref": {"preset": "quick", "inertial": 1e-3, "out": "out_ref"},
+                   "qcheap": {"preset": "quick", "inertial": 2e-3, "out": "out_cheap"}},
+        "compare_levels": {"run": "drained_mixture", "group": "7", "reference": "qref",
+                           "cheap": "qcheap", "strains": [0.01, 0.02, 0.04]}}))
+    args = ("--configfile", str(cfg), "--config", "fig=levels")
+    proc = snakemake(tmp_path, *args, "level=qcheap", dry=False)
+    assert proc.returncode == 0, proc.stdout[-4000:]
+    rep = (tmp_path / "out_cheap" / "REPORT.md").read_text()
+    assert "not run: level `qref`" in rep
+    assert re.search(r"\| Level `qref` \(I = 0.001\) vs level `qcheap` .*\| not run \|", rep)
+    proc = snakemake(tmp_path, *args, "level=qref", dry=False)
+    assert proc.returncode == 0, proc.stdout[-4000:]
+    proc = snakemake(tmp_path, *args, "level=qcheap", dry=False)          # the run appeared
+    assert proc.returncode == 0, proc.stdout[-4000:]
+    rep = (tmp_path / "out_cheap" / "REPORT.md").read_text()
+    assert "not run: level" not in rep and "| measured |" in rep
+    t = {lv: np.loadtxt(tmp_path / "runs" / "quick" / f"{lv}_drained_mixture" / "thermo.txt")
+         for lv in ("qref", "qcheap")}
+    for lv, tab in t.items():
+        assert f"| `{lv}` | {'0.001' if lv == 'qref' else '0.002'} |" in rep
+    for e in (0.01, 0.02, 0.04):
+        # loading branch (quick preset: one unload-reload loop at 2 %)
+        q, v = {}, {}
+        for lv, tab in t.items():
+            ea = tab[:, 2]
+            keep = ea >= np.maximum.accumulate(ea) - 1e-12
+            q[lv] = np.interp(e, ea[keep], tab[keep, 8]) / 1e3
+            v[lv] = np.interp(e, ea[keep], tab[keep, 3]) * 100
+        row = (f"| {100 * e:.2f} | {q['qref']:.1f} | {q['qcheap']:.1f} | "
+               f"{q['qcheap'] - q['qref']:.1f} | {100 * (q['qcheap'] - q['qref']) / q['qref']:.2f} | "
+               f"{v['qref']:.2f} | {v['qcheap']:.2f} | {v['qcheap'] - v['qref']:.2f} |")
+        assert row in rep, (row, rep)
+    assert q["qref"] != q["qcheap"]                       # two different runs, not one read twice

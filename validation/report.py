@@ -3,7 +3,12 @@
 computed from those numbers.
 
     python validation/report.py section --config workflow/config.yaml --level fast --group 7 -o OUT/sections/fig7.md
+    python validation/report.py levels --config workflow/config.yaml --level fast -o OUT/sections/levels.md
     python validation/report.py assemble --config workflow/config.yaml --level fast -o OUT/REPORT.md
+
+`levels`: the same run at the two fidelity levels (config compare_levels: paper vs fast, the
+mixture drained test of Fig. 7), q and εv at εa = 5, 10, 20 % and their differences; the
+assembled report has it after its figure group's section.
 
 The numbers are read from what the decks wrote (thermo.txt, summary.json, the sample's .json,
 log.lammps) — the quantities are the decks' own (compute contact/phases, fix tropdem/cell);
@@ -436,6 +441,68 @@ GROUPS = {"5": group_5, "7": group_7, "10": group_10, "13": group_13, "15": grou
           "16": group_16, "17": group_17, "19": group_19}
 
 
+# ----------------------------------------------------------------------------- levels
+def levels_title(cfg: dict) -> str:
+    c = cfg["compare_levels"]
+    ref, cheap = (cfg["levels"][c[k]] for k in ("reference", "cheap"))
+    return (f"Level `{c['reference']}` (I = {ref.get('inertial', '–')}) vs level `{c['cheap']}` "
+            f"(I = {cheap.get('inertial', '–')}): {cfg['runs'][c['run']]['label']}, "
+            f"{cfg['groups'][c['group']]['title'].split(':')[0]}")
+
+
+def levels_section(cfg: dict) -> str:
+    """What the cheaper level costs in accuracy: q and εv of the same run (config
+    compare_levels: the mixture drained test of Fig. 7) at the two levels, at the listed axial
+    strains, and their differences; each level's run with its finishing date, 'not run' if it
+    is missing."""
+    c = cfg["compare_levels"]
+    names = (c["reference"], c["cheap"])
+    runs = {}
+    for lv in names:
+        runs[lv] = Run(c["run"], cfg, Path(f"runs/{cfg['levels'][lv]['preset']}"), lv)
+    prov = provenance([r.dir / "summary.json" for r in runs.values()])
+    out = [f"## {levels_title(cfg)}", "",
+           f"The same sample and run (`{c['run']}`, workflow/config.yaml) at the two levels, "
+           f"which differ only in the inertial number; section written {prov['written']} at "
+           f"commit {prov['commit']} on {prov['machine']} (the decks do not record the commit "
+           "a run was made with: the finishing date identifies it).", "", "**Runs**", ""]
+    rows = []
+    for lv, r in runs.items():
+        if not r.ok:
+            rows.append([f"`{lv}`", str(cfg["levels"][lv].get("inertial", "–")), "not run",
+                         "–", "–", "–"])
+            continue
+        done = provenance([r.dir / "summary.json"])["runs"].split(" – ")[0]
+        inum = r.t.get("inum")
+        rows.append([f"`{lv}`", f(r.summary.get("inertial_target")),
+                     f(float(np.nanmax(inum))) if inum is not None and inum.size else "–",
+                     f"`{r.dir.as_posix()}`, finished {done}", pct(float(r.t["ea"].max())),
+                     f(r.seconds / 60, ".1f") if r.seconds else "–"])
+    out += [table_md(["level", "I target", "largest I measured", "run", "εa reached (%)",
+                      "wall time (min)"], rows)]
+    ref, cheap = (runs[lv] for lv in names)
+    rows = []
+    for e in c["strains"]:
+        vals = {}
+        for lv, r in runs.items():
+            vals[lv] = (r.at("q", e), r.at("ev", e)) if r.ok else (math.nan, math.nan)
+        (q0, v0), (q1, v1) = vals[names[0]], vals[names[1]]
+        dq = q1 - q0
+        rows.append([pct(e), kpa(q0), kpa(q1), kpa(dq),
+                     pct(dq / q0) if math.isfinite(dq) and q0 else "–",
+                     pct(v0), pct(v1), pct(v1 - v0)])
+    out += ["**q and εv at the axial strains**", "",
+            table_md(["εa (%)", f"q `{names[0]}` (kPa)", f"q `{names[1]}` (kPa)",
+                      f"Δq = `{names[1]}` − `{names[0]}` (kPa)", f"Δq / q `{names[0]}` (%)",
+                      f"εv `{names[0]}` (%)", f"εv `{names[1]}` (%)",
+                      f"Δεv = `{names[1]}` − `{names[0]}` (% points)"], rows)]
+    if not (ref.ok and cheap.ok):
+        missing = [f"`{lv}`" for lv, r in runs.items() if not r.ok]
+        out += [f"not run: level {' and '.join(missing)} (`make paper LEVEL="
+                f"{names[0] if not ref.ok else names[1]} FIG=levels`); '–' where a value needs it.", ""]
+    return "\n".join(out)
+
+
 # ----------------------------------------------------------------------------- provenance
 def git(*args: str) -> str:
     try:
@@ -539,21 +606,33 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
             summary = NOT_RUN
             bodies.append(f"## {g['title']}\n\nnot run (`make paper LEVEL={level} FIG={key}`)\n")
         parts.append(f"| {g['title']} | {summary} |")
+        cmp = cfg.get("compare_levels", {})
+        if key == cmp.get("group") and level in (cmp.get("reference"), cmp.get("cheap")):
+            p = secdir / "levels.md"
+            body = p.read_text() if p.is_file() else (
+                f"## {levels_title(cfg)}\n\nnot run (`make paper LEVEL={level} FIG=levels`)\n")
+            bodies.append(body)
+            there = "not run" not in body
+            parts.append(f"| {levels_title(cfg)} | {'measured' if there else NOT_RUN} |")
     return "\n".join(parts) + "\n\n" + "\n".join(bodies)
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="validation/report.py", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    ap.add_argument("--config", type=Path, default=ROOT / "workflow" / "config.yaml")
-    for name in ("section", "assemble"):
+    ap.add_argument("--config", type=Path, default=ROOT / "workflow" / "config.yaml",
+                    help="the workflow's config (environment TROPDEM_WORKFLOW_CONFIG, JSON, "
+                    "if set, is used instead: the Snakefile sets it)")
+    for name in ("section", "assemble", "levels"):
         p = sub.add_parser(name)
         p.add_argument("--level", required=True)
         p.add_argument("-o", "--out", type=Path, required=True)
         if name == "section":
             p.add_argument("--group", required=True)
     args = ap.parse_args(argv)
-    cfg = yaml.safe_load(args.config.read_text())
+    # the workflow passes its config (config.yaml with the command line's overrides) this way
+    env = os.environ.get("TROPDEM_WORKFLOW_CONFIG")
+    cfg = json.loads(env) if env else yaml.safe_load(args.config.read_text())
     if args.level not in cfg["levels"]:
         print(f"ERROR: --level {args.level}: unknown level (expected one of {', '.join(cfg['levels'])})",
               file=sys.stderr)
@@ -565,6 +644,8 @@ def main(argv: list[str] | None = None) -> int:
                   f"{', '.join(cfg['groups'])})", file=sys.stderr)
             return 2
         text = section(cfg, args.level, args.group, report_dir)
+    elif args.cmd == "levels":
+        text = levels_section(cfg)
     else:
         text = assemble(cfg, args.level, args.out)
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -13,7 +13,6 @@ levels:
 quick_keeps_preset: [ea_max, loop1, loop2, loop3, loop_depth, cycles, oedo_max, oedo_strain]
 
 lmp: .venv/bin/lmp                 # or e.g. "srun .venv/bin/lmp" / "mpirun -np 4 .venv/bin/lmp"
-post: .venv/bin/tropdem-post
 python: .venv/bin/python
 
 # prepared samples (decks/prepare.in); the lab runs inherit these variables (phase, p0, f0 ...)
@@ -92,8 +91,15 @@ runs:
   cyc_a005: {sample: cyc_e062, deck: cyclic, label: "0.5 %", vars: {amplitude: 0.005, cycles: 50}}
   cyc_a010: {sample: cyc_e062, deck: cyclic, label: "1 %", vars: {amplitude: 0.010, cycles: 50}}
 
+# what the cheaper level costs in accuracy: this run at both levels, q and εv at these axial
+# strains (validation/report.py levels; target `levels`: make paper LEVEL=paper FIG=levels runs
+# the paper level's run; the report of either level has the comparison after the group's section)
+compare_levels: {run: drained_mixture, group: "7", reference: paper, cheap: fast,
+                 strains: [0.05, 0.10, 0.20]}
+
 # figure groups: one workflow target each (make paper FIG=N, any figure of the group);
-# `plots` are the tropdem-post figure kinds of the group (workflow/post.py)
+# `plots` are the figure kinds of the group (postprocess/tropdem_post/plots.py: KINDS), drawn
+# with the runs overlaid by tropdem-post report (workflow/post.py)
 groups:
   "5":  {title: "Fig. 5: fine share of the contacts vs overlapping pairs", figures: [5],
          samples: [ov0500, ov1000, ov1500, ov2000], runs: [], plots: []}
@@ -103,7 +109,7 @@ groups:
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
          runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true}
-  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logp]}
+  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logsv, k0-sv]}
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],

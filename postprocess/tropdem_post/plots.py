@@ -76,6 +76,25 @@ def _first(df: pd.DataFrame, names: Sequence[str]) -> str | None:
     return next((n for n in names if _has(df, n)), None)
 
 
+# contact counts of a phase: the thermo's compute contact/phases values, the dump frames'
+PHASE_COUNTS = {"coarse": ("th_nc", "n_contacts_coarse"), "fine": ("th_nf", "n_contacts_fine")}
+
+
+def phase_absent(df: pd.DataFrame, phase: str) -> bool:
+    """Whether a run has no contact of ``phase`` at all (a pure sample: all coarse has no fine
+    contacts, all fine no coarse ones): its count columns are there and never above 0."""
+    counts = [df[n].to_numpy(dtype=float) for n in PHASE_COUNTS.get(phase, ()) if _has(df, n)]
+    return bool(counts) and not any((c[np.isfinite(c)] > 0).any() for c in counts)
+
+
+def absent_phases(kind: str, df: pd.DataFrame) -> list[str]:
+    """The phases of figure ``kind`` (panel or layout) that a run's table has no contact of:
+    the figure leaves their curves out and says so in the legend."""
+    kinds = [k for row in LAYOUTS[kind] for k in row] if kind in LAYOUTS else [kind]
+    phases = dict.fromkeys(ph for k in kinds for ph in PANELS[k].ys if len(PANELS[k].ys) > 1)
+    return [ph for ph in phases if phase_absent(df, ph)]
+
+
 @dataclass(frozen=True)
 class Panel:
     """One panel kind: y(x) per phase. ``ys`` maps a phase to the columns to use, first
@@ -198,7 +217,10 @@ def _draw_curves(ax, runs: Sequence[Run], panel: Panel) -> list:
     for k, run in enumerate(runs):
         df = run[1]
         drawn, tried = 0, []
+        absent = [ph for ph in panel.ys if len(panel.ys) > 1 and phase_absent(df, ph)]
         for phase, names in panel.ys.items():
+            if phase in absent:
+                continue                                 # a pure sample: no such contacts
             name = _first(df, names)
             if name is None and len(names) == 1:
                 column(run, names[0])                    # the message naming the column
@@ -224,8 +246,12 @@ def _draw_curves(ax, runs: Sequence[Run], panel: Panel) -> list:
                 marked = True
         if not drawn:
             raise _no_data(run, panel.x, tried, panel.logx)
+        none = f"no {' or '.join(absent)} contacts" if absent else ""
         if many:
-            handles.append(Line2D([], [], color=f"C{k}", label=run[0]))
+            handles.append(Line2D([], [], color=f"C{k}",
+                                  label=f"{run[0]} ({none})" if none else run[0]))
+        elif none:
+            handles.append(Line2D([], [], linestyle="none", label=none))
     if many:
         handles += [Line2D([], [], color="0.3", linestyle=PHASE_LINES[ph],
                            label=f"{PHASE_TEXT[ph]} contacts") for ph in panel.ys]
@@ -346,9 +372,12 @@ def available(kind: str, runs: Sequence[Run]) -> bool:
         panel = PANELS[k]
         for run in runs:
             df = run[1]
-            if not all(any(_has(df, n) for n in alts) for alts in panel.columns()):
+            gone = {ph for ph in panel.ys if len(panel.ys) > 1 and phase_absent(df, ph)}
+            ys = {ph: alts for ph, alts in panel.ys.items() if ph not in gone}
+            if not all(any(_has(df, n) for n in alts) for alts in
+                       ((panel.x,), *ys.values(), *((("cycle",),) if panel.cycles else ()))):
                 return False
-            names = [_first(df, alts) for alts in panel.ys.values()]
+            names = [_first(df, alts) for alts in ys.values()]
             if panel.cycles:
                 names = names[:1]
             if not any(len(_xy(run, panel.x, n, 1.0, 1.0, panel.logx)[0]) for n in names if n):
