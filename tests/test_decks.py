@@ -186,7 +186,27 @@ def test_oedometer_lateral_strain_zero_and_k0(runs):
     assert loading.sum() > 10
     k0 = t["k0"][loading]
     assert np.all((k0 > 0) & (k0 < 1))
-    assert t["szz"].max() > 0.8e6
+    # loaded until p' = oedo_max (quick preset 1 MPa; -var oedo_on p, the paper's Fig. 15 axis),
+    # within one thermo row, then unloaded back to p0 = 100 kPa
+    k = int(np.argmax(t["szz"]))
+    assert t["p"].max() == pytest.approx(1e6, rel=0.02)
+    assert t["szz"][k] > 1.2e6                                    # sigma_v > p' (K0 < 1)
+    assert t["szz"][-1] == pytest.approx(1e5, rel=0.03)
+    rev = (runs / "oedometer" / "reversal.in").read_text()
+    assert "t_rev" in rev and "s_rev" in rev
+    # over-consolidated after unloading: K0 above its normally consolidated value
+    assert t["k0"][-1] > t["k0"][k]
+    s = summary(runs / "oedometer" / "summary.json")
+    assert s["oedo_on"] == "p" and s["oedo_max"] == pytest.approx(1e6)
+
+
+def test_oedometer_on_sigma_v(runs):
+    """-var oedo_on sv: the axial stress itself reaches oedo_max; a bad value is an ERROR."""
+    run_deck("oedometer", runs, name="oedo_sv", oedo_on="sv", oedo_max=5e5)
+    t = thermo(runs / "oedo_sv" / "thermo.txt")
+    assert t["szz"].max() == pytest.approx(5e5, rel=0.05) and t["p"].max() < 4.5e5   # servo lag
+    proc = run_deck("oedometer", runs, name="oedo_bad", oedo_on="q", check=False)
+    assert proc.returncode != 0 and "ERROR: -var oedo_on q" in proc.stdout
 
 
 def test_resume_after_kill_gives_the_same_final_state(runs, tmp_path):

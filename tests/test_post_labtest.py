@@ -63,3 +63,12 @@ def test_cycle_count_from_period():
     n = labtest.cycle_count_from_period(np.array([1000, 1500, 2000, 2500]), period=1000)
     assert n == pytest.approx([0, 0.5, 1.0, 1.5])
     assert labtest.cycle_index(n).tolist() == [1, 1, 1, 2]
+
+
+def test_ocr_of_a_loading_unloading_history():
+    """OCR = largest σ'v so far / σ'v: 1 while σ'v grows (also after a dip is reloaded past its
+    peak), 4 at a quarter of the peak; NaN where σ'v is unknown or not positive."""
+    sv = np.array([np.nan, 100.0, 200.0, 400.0, 200.0, 100.0, 300.0, 500.0, 0.0])
+    expect = np.array([np.nan, 1.0, 1.0, 1.0, 2.0, 4.0, 400 / 300, 1.0, np.nan])
+    got = labtest.ocr(sv)
+    assert np.allclose(got, expect, equal_nan=True)

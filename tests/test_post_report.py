@@ -287,9 +287,10 @@ def test_report_of_each_quick_deck(deck_runs):
         assert open_run(deck_runs / name).kind == test
         frames = df[df["frame"].notna()]
         # nframes 5 + the end; undrained and cyclic follow p' with a slower rate than the
-        # estimate their output intervals come from, so they run longer and dump more frames
+        # estimate their output intervals come from, so they run longer and dump more frames;
+        # the oedometer loads until p' reaches oedo_max, its length estimated with K0 = 0.5
         nframes = len(frames)
-        assert (nframes == 6 if test in ("drained", "oedometer") else 6 <= nframes <= 12), nframes
+        assert (nframes == 6 if test == "drained" else 6 <= nframes <= 12), nframes
         assert frames["Zm_coarse"].notna().all()
         assert df["q"].max() == pytest.approx(t["q"].max())
         for kind in FIGURES[test]:

@@ -320,12 +320,13 @@ def group_13(cfg, runs, runs_dir, level):
     return text, claims
 
 
-def yield_stress(r: Run) -> float:
-    """Apparent pre-consolidation stress of the loading branch: intersection of the lines
-    through the first and the last quarter (in log σv) of e–log σv."""
+def yield_stress(r: Run, col: str = "p") -> float:
+    """Apparent pre-consolidation stress of the loading branch (e–log ``col``, the paper's
+    Fig. 15 axis p'): intersection of the lines through the first and the last quarter (in
+    log ``col``) of the branch up to the largest σ'v."""
     t = r.t
     k = int(np.argmax(t["szz"]))
-    x, y = np.log10(t["szz"][1:k + 1]), t["e"][1:k + 1]
+    x, y = np.log10(t[col][1:k + 1]), t["e"][1:k + 1]
     lo, hi = x.min(), x.max()
     a = x <= lo + 0.25 * (hi - lo)
     b = x >= hi - 0.25 * (hi - lo)
@@ -335,35 +336,44 @@ def yield_stress(r: Run) -> float:
     s2, c2 = np.polyfit(x[b], y[b], 1)
     if abs(s1 - s2) < 1e-12:
         return math.nan
-    return float(10 ** ((c2 - c1) / (s1 - s2)))
+    pc = float(10 ** ((c2 - c1) / (s1 - s2)))
+    return pc if 10 ** lo <= pc <= 10 ** hi else math.nan      # no knee within the loading
 
 
 def group_15(cfg, runs, runs_dir, level):
     rs = [runs[k] for k in cfg["groups"]["15"]["runs"]]
-    rows, ocr, k0ok = [], {}, []
+    rows, ocr, k0s = [], {}, {}
     for r in rs:
         if not r.ok:
-            rows.append([r.label] + ["not run"] * 5)
+            rows.append([r.label] + ["not run"] * 7)
             continue
         t = r.t
         k = int(np.argmax(t["szz"]))
-        sp = yield_stress(r)
-        ocr[r.label] = (sp / t["szz"][1], float(t["e"][0]))
+        pc = yield_stress(r)
+        ocr[r.label] = (pc / t["p"][1], float(t["e"][0]))
         k0_nc, k0_end = float(t["k0"][k]), float(t["k0"][-1])
-        k0ok.append(k0_end > k0_nc)
-        rows.append([r.label, f(t["e"][0], ".3f"), kpa(t["szz"][k]), kpa(sp), f(ocr[r.label][0]),
-                     f"{f(k0_nc)} / {f(k0_end)}"])
-    text = table_md(["run", "e0", "σv max (kPa)", "apparent σ'p (kPa)", "OCR = σ'p/σv0",
-                     "K0 at σv max / after unloading"], rows)
+        ocr_end = float(t["szz"][k] / t["szz"][-1])
+        k0s[r.label] = (k0_nc, k0_end, ocr_end)
+        rows.append([r.label, f(t["e"][0], ".3f"), kpa(t["p"][k]), kpa(t["szz"][k]), kpa(pc),
+                     f(ocr[r.label][0]), f(k0_nc, ".3f"),
+                     f"{f(k0_end, '.3f')} (OCR {f(ocr_end)}, σ'v {kpa(t['szz'][-1])} kPa)"])
+    text = table_md(["run", "e0", "largest p' (kPa)", "largest σ'v (kPa)",
+                     "apparent p'c (kPa, e–log p')", "OCR = p'c/p'0",
+                     "K0 = σ'h/σ'v at the largest σ'v (normally consolidated)",
+                     "K0 after unloading to p0 (over-consolidated)"], rows)
     claims = []
     if len(ocr) == len(rs) == 2:
         (o1, e1), (o2, e2) = ocr.values()
         dense_ocr, loose_ocr = (o1, o2) if e1 < e2 else (o2, o1)
         claims.append(claim("The over-consolidation ratio grows as the initial void ratio falls.", "15",
-                            f"OCR {f(dense_ocr)} (denser) vs {f(loose_ocr)} (looser)",
+                            f"OCR = p'c/p'0 {f(dense_ocr)} (denser, e0 {f(min(e1, e2), '.3f')}) vs "
+                            f"{f(loose_ocr)} (looser, e0 {f(max(e1, e2), '.3f')})",
                             bool(dense_ocr > loose_ocr)))
         claims.append(claim("K0 is higher when over-consolidated (after unloading) than normally "
-                            "consolidated (at the largest load).", "15", "table", all(k0ok)))
+                            "consolidated (at the largest load).", "15",
+                            "; ".join(f"{k}: K0 {f(a, '.3f')} at the largest σ'v, {f(b, '.3f')} after "
+                                      f"unloading (OCR {f(c)})" for k, (a, b, c) in k0s.items()),
+                            all(b > a for a, b, _ in k0s.values())))
     else:
         claims.append(claim("The over-consolidation ratio grows as the initial void ratio falls.", "15", "", None))
         claims.append(claim("K0 is higher when over-consolidated (after unloading) than normally "

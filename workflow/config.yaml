@@ -38,7 +38,8 @@ samples:
   f0d0_half:   {overlaps: {paper: 2000}, f0: 0.75, d0: 0.25e-3, target_e: {paper: 0.71}}
   f0d0_table2: {overlaps: {paper: 2000}, f0: 1.5, d0: 0.5e-3, target_e: {paper: 0.71}}
   f0d0_double: {overlaps: {paper: 2000}, f0: 3.0, d0: 1.0e-3, target_e: {paper: 0.71}}
-  # Fig. 15: oedometer, real e 1.06 and 1.51 through the factor 1.6 of Table 1
+  # Fig. 15: oedometer, real e 1.06 and 1.51 through the factor 1.6 of Table 1; loaded until
+  # p' = oedo_max (3 MPa: the paper compares up to p' = 3 MPa), unloaded to p0
   oedo_e066: {overlaps: {paper: 2000}, target_e: {paper: 0.6625}}
   oedo_e094: {overlaps: {paper: 2000}, target_e: {paper: 0.944}}
   # Fig. 16: drained, e = 0.71, three confining pressures (the paper does not list them; ours)
@@ -109,7 +110,7 @@ groups:
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
          runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true}
-  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logsv, k0-sv]}
+  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logp, e-logsv, k0-sv]}
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],

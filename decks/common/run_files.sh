@@ -17,7 +17,8 @@ header1() {
 }
 if [ "$mode" = fresh ]; then
   rm -f "$dir"/thermo.txt "$dir"/resume.in "$dir"/summary.json "$dir"/ckpt.*.restart \
-        "$dir"/particles.*.dump "$dir"/contacts.*.dump "$dir"/reference.in "$dir"/log.lammps "$dir"/legs.txt
+        "$dir"/particles.*.dump "$dir"/contacts.*.dump "$dir"/reference.in "$dir"/log.lammps "$dir"/legs.txt \
+        "$dir"/reversal.in
   exit 0
 fi
 if [ "$mode" = finish ]; then

@@ -31,6 +31,16 @@ def k0(sxx: np.ndarray, syy: np.ndarray, szz: np.ndarray) -> np.ndarray:
         return np.where(sv > 0, sh / np.where(sv > 0, sv, 1.0), np.nan)
 
 
+def ocr(sv: np.ndarray) -> np.ndarray:
+    """Over-consolidation ratio of a one-dimensional stress history: the largest σ'v so far
+    over the current σ'v (1 while loading, > 1 after unloading); NaN where σ'v ≤ 0 or
+    unknown (rows before the first finite σ'v)."""
+    v = np.asarray(sv, dtype=float)
+    most = np.fmax.accumulate(np.where(np.isfinite(v), v, -np.inf))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where((v > 0) & np.isfinite(most), most / np.where(v > 0, v, 1.0), np.nan)
+
+
 def cycles_done(n_cycles: np.ndarray, tol: float | None = None) -> int:
     """Whole cycles completed by the end of a run: floor(max n) unless max n falls within
     ``tol`` (default: the largest change of n between rows) below an integer — the last row

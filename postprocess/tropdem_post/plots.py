@@ -162,7 +162,7 @@ FIGURES: dict[str, tuple[str, ...]] = {
     "drained": ("q-ea", "ev-ea", "q-p", "e-logp", "zm-ea", "a-ea", "q-ea+ev-ea"),
     "undrained": ("q-p", "q-ea", "du-ea", "q-p+q-ea"),
     "cyclic": ("cyclic-q-ea", "cyclic-q-p", "pp0-n", "du-n", "pp0-n+du-n"),
-    "oedometer": ("e-logsv", "k0-sv"),
+    "oedometer": ("e-logp", "e-logsv", "k0-sv"),
 }
 KINDS = (*PANELS, *LAYOUTS)
 

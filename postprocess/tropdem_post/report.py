@@ -227,6 +227,12 @@ def key_numbers(table: pd.DataFrame, test: str) -> list[tuple[str, str]]:
                 if loading.any():
                     out.append(("K0 on loading", f"{np.mean(k0[loading]):.3f} (mean over σ'v > "
                                 f"1.5 σ'v0 up to the largest σ'v); final K0 {last(k0):.3f}"))
+                out.append(("K0 at the largest σ'v", f"{k0[k]:.3f} (normally consolidated, "
+                            f"p' = {p[k] * KPA:.1f} kPa)"))
+                if k < np.flatnonzero(np.isfinite(sv))[-1]:
+                    ocr = labtest.ocr(sv)
+                    out.append(("K0 after unloading", f"{last(k0):.3f} at OCR = σ'v,max/σ'v = "
+                                f"{last(ocr):.2f} (over-consolidated; σ'v = {last(sv) * KPA:.1f} kPa)"))
     return out
 
 

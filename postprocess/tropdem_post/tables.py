@@ -25,7 +25,7 @@ from .stress import WALL_CONTACTS, invariants, stress_from_contacts, wall_virial
 
 SUFFIX = {"all": "", "coarse": "_coarse", "fine": "_fine"}
 COMPONENTS = {"xx": (0, 0), "yy": (1, 1), "zz": (2, 2), "xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
-LEADING = ("frame", "step", "ea", "ev", "volume", "e", "p", "q", "sv", "k0", "du", "n_cycles",
+LEADING = ("frame", "step", "ea", "ev", "volume", "e", "p", "q", "sv", "k0", "ocr", "du", "n_cycles",
            "cycle")
 TESTS = ("drained", "undrained", "cyclic", "oedometer")
 Frame = tuple[ParticleFrame | None, ContactFrame | None]
@@ -40,7 +40,8 @@ class TableOptions:
     thermo ``sxx syy szz`` (else ``p q``) columns ("auto": contacts when given).
     test: "undrained" adds Δu, "cyclic" adds Δu and the cycle count (the thermo ``cycle``
     column when the deck wrote one, else estimated from the strain reversals; cycle_period
-    (timesteps) or cycle_amplitude (strain) fix it), "oedometer" adds σ'v and K0.
+    (timesteps) or cycle_amplitude (strain) fix it), "oedometer" adds σ'v, K0 and the OCR
+    (largest σ'v so far / σ'v).
     """
 
     volume_from: Literal["auto", "thermo", "box"] = "auto"
@@ -249,6 +250,7 @@ def _lab_columns(df: pd.DataFrame, options: TableOptions, has_contacts: bool,
             df["k0"] = labtest.k0(df["lw_sxx"], df["lw_syy"], df["lw_szz"])
         else:
             df["k0"] = np.nan
+        df["ocr"] = labtest.ocr(df["sv"])
     if options.test in ("undrained", "cyclic"):
         df["du"] = labtest.excess_pore_pressure(df["p"], df["q"])
     if options.test == "cyclic":
@@ -317,7 +319,7 @@ def build_run_table(frames: Iterable[Frame], thermo: pd.DataFrame | None,
     only = (table.pop("_merge") == "right_only").to_numpy()
     if only.any():              # frame rows between thermo rows: lab columns linear in step
         steps = table["step"].to_numpy(dtype=float)
-        for col in ("ea", "ev", "e", "p", "q", "sv", "k0", "du", "n_cycles"):
+        for col in ("ea", "ev", "e", "p", "q", "sv", "k0", "ocr", "du", "n_cycles"):
             if col in table:
                 values = table[col].to_numpy(dtype=float)
                 table.loc[only, col] = np.interp(steps[only], steps[~only], values[~only])
