@@ -159,19 +159,32 @@ def test_undrained_and_cyclic_keep_volume(runs):
     assert list(legs[:, 1]) == list(range(7))                    # 0->A, 5 half cycles, -A->0
 
 
+@pytest.mark.parametrize("cell", ["walls", "periodic"])
 @pytest.mark.parametrize("deck", ["triaxial_undrained", "cyclic"])
-def test_inertial_number_stays_at_target_while_p_falls(runs, deck):
-    """Undrained and cyclic (wall cell): the axial rate follows the current p' so that the
-    measured inertial number (fix tropdem/cell: largest true wall strain rate, d50, current p)
-    stays at the target while p' falls to a fraction of p0. With the rate fixed at p0 it
-    would grow as sqrt(p0/p') (x2 here). Tolerance 1 %: the rate uses the p of the step before."""
-    run_deck(deck, runs, name=f"{deck}_inum")
-    t = thermo(runs / f"{deck}_inum" / "thermo.txt")
+def test_inertial_number_stays_at_target_while_p_falls(runs, deck, cell):
+    """Undrained and cyclic, both cells: the axial rate follows the current p' so that the
+    measured inertial number (walls: fix tropdem/cell, largest true wall strain rate; periodic:
+    the true axial rate of the box; d50, current p) stays at the target while p' falls to a
+    fraction of p0. With the rate fixed at p0 it would grow as sqrt(p0/p') (x2 here).
+    Tolerance 1 %: the rate uses the p of the step before. The periodic cell (its default
+    sample prepared on the way) keeps the volume."""
+    run_deck(deck, runs, name=f"{deck}_{cell}_inum", cell=cell)
+    t = thermo(runs / f"{deck}_{cell}_inum" / "thermo.txt")
+    if cell == "periodic":
+        assert np.abs(t["ev"]).max() < 1e-9
     target = 2e-3                                                  # quick preset
     assert t["p"].min() < 0.3 * t["p"][0]                          # p' falls a lot
     later = t["step"] > 0                                          # the step-0 row: no motion yet
     assert t["inum"][later].max() <= 1.01 * target
     assert np.median(t["inum"][later]) == pytest.approx(target, rel=0.01)
+    # the same from the strain path itself: true axial rate between thermo rows, the mean p'
+    s = summary(runs / f"{deck}_{cell}_inum" / "summary.json")
+    d50_sqrt_rho = s["inertial_target"] / s["strain_rate"] * np.sqrt(s["p0"])   # rate at p0
+    ea, p = t["ea"], t["p"]
+    rate = np.abs(np.diff(ea) / np.diff(t["time"])) / (1 - 0.5 * (ea[1:] + ea[:-1]))
+    inum = rate * d50_sqrt_rho / np.sqrt(0.5 * (p[1:] + p[:-1]))
+    assert np.percentile(inum, 90) <= 1.02 * target
+    assert np.median(inum) == pytest.approx(target, rel=0.03)
     if deck == "triaxial_undrained":
         assert t["ea"][-1] == pytest.approx(0.05, abs=1e-5)      # stopped at ea_max
     else:
