@@ -56,6 +56,9 @@ def dry_all(workdir: Path, level: str) -> None:
     for rule, n in expected(groups).items():
         assert counts.get(rule, 0) == n, (rule, counts)
     assert counts["report"] == 1
+    # the level comparison: with everything at the two compared levels only
+    assert counts.get("levels", 0) == (level in (CONFIG["compare_levels"]["reference"],
+                                                 CONFIG["compare_levels"]["cheap"]))
     proc = snakemake(workdir, *[f"fig{g}" for g in groups], "--config", f"level={level}")
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert job_counts(proc.stdout)["section"] == len(groups)
@@ -170,7 +173,9 @@ def test_report_contraction_onset_and_assembly(tmp_path, monkeypatch):
     full = report.assemble(cfg, "fast", out / "REPORT.md")
     for g in CONFIG["groups"].values():
         assert g["title"] in full
-    assert full.count("not run (`make paper LEVEL=fast FIG=") == len(CONFIG["groups"]) - 1
+    # every group but 16, and the level comparison (after the Figs. 7-9 section)
+    assert full.count("not run (`make paper LEVEL=fast FIG=") == len(CONFIG["groups"])
+    assert full.index("## Figs. 7-9") < full.index("FIG=levels`)") < full.index("## Figs. 10-11")
 
 
 # ------------------------------------------------------------------ one group end to end (quick)
