@@ -29,6 +29,7 @@ samples:
   # paper's 71 % (Fig. 8) is out of reach of `target_fine` with this grading and fraction;
   # the samples are therefore not calibrated on the fine share (with target_fine 0.71 the
   # bracket would reach overlaps_max = N/2 = 2550 pairs, which tropdem_packing cannot place).
+  # (which preparation knob moves the fine share, measured at N = 1000-2000: validation/fine_share.md)
   # Table 1 drained, e = 0.71
   mix_e071:    {overlaps: {paper: 2000}, target_e: {paper: 0.71}}
   coarse_e071: {phase: coarse, target_e: {paper: 0.71}}
