@@ -283,7 +283,9 @@ def test_oedometer_ends_at_p0_and_reports_progress(runs):
     assert abs(t["szz"][-1] / 1e5 - 1) < 0.03                  # back to sigma_v = p0
     assert s["test"] == "oedometer" and s["oedo_max"] == 1e6
     start = next(ln for ln in proc.stdout.splitlines() if "steps from step 0" in ln)
-    assert f"{s['steps']} steps" in start and "time left" in start
+    # the loading ends when p' reaches oedo_max: the steps announced are the estimate (K0 0.5)
+    announced = int(start.split(":")[1].split()[0])
+    assert 0.5 < announced / s["steps"] < 2 and "time left" in start
     header = next(ln for ln in proc.stdout.splitlines() if ln.split()[:1] == ["Step"] and "v_ea" in ln)
     assert header.split()[-1] == "CPULeft"
 

@@ -87,12 +87,16 @@ def phase_absent(df: pd.DataFrame, phase: str) -> bool:
     return bool(counts) and not any((c[np.isfinite(c)] > 0).any() for c in counts)
 
 
+def _gone(ys: dict, df: pd.DataFrame) -> list[str]:
+    """The phases of a per-phase panel (``ys``) that the run has no contact of."""
+    return [ph for ph in ys if len(ys) > 1 and phase_absent(df, ph)]
+
+
 def absent_phases(kind: str, df: pd.DataFrame) -> list[str]:
     """The phases of figure ``kind`` (panel or layout) that a run's table has no contact of:
     the figure leaves their curves out and says so in the legend."""
     kinds = [k for row in LAYOUTS[kind] for k in row] if kind in LAYOUTS else [kind]
-    phases = dict.fromkeys(ph for k in kinds for ph in PANELS[k].ys if len(PANELS[k].ys) > 1)
-    return [ph for ph in phases if phase_absent(df, ph)]
+    return list(dict.fromkeys(ph for k in kinds for ph in _gone(PANELS[k].ys, df)))
 
 
 @dataclass(frozen=True)
@@ -112,8 +116,10 @@ class Panel:
     title: str = ""
     hlines: tuple[float, ...] = field(default=())
 
-    def columns(self) -> tuple[tuple[str, ...], ...]:
-        return ((self.x,), *self.ys.values(), *((("cycle",),) if self.cycles else ()))
+    def columns(self, without: Sequence[str] = ()) -> tuple[tuple[str, ...], ...]:
+        """The column alternatives the panel needs (x, each phase but ``without``, cycle)."""
+        ys = [alts for ph, alts in self.ys.items() if ph not in without]
+        return ((self.x,), *ys, *((("cycle",),) if self.cycles else ()))
 
 
 PANELS: dict[str, Panel] = {
@@ -217,7 +223,7 @@ def _draw_curves(ax, runs: Sequence[Run], panel: Panel) -> list:
     for k, run in enumerate(runs):
         df = run[1]
         drawn, tried = 0, []
-        absent = [ph for ph in panel.ys if len(panel.ys) > 1 and phase_absent(df, ph)]
+        absent = _gone(panel.ys, df)
         for phase, names in panel.ys.items():
             if phase in absent:
                 continue                                 # a pure sample: no such contacts
@@ -372,10 +378,9 @@ def available(kind: str, runs: Sequence[Run]) -> bool:
         panel = PANELS[k]
         for run in runs:
             df = run[1]
-            gone = {ph for ph in panel.ys if len(panel.ys) > 1 and phase_absent(df, ph)}
+            gone = _gone(panel.ys, df)
             ys = {ph: alts for ph, alts in panel.ys.items() if ph not in gone}
-            if not all(any(_has(df, n) for n in alts) for alts in
-                       ((panel.x,), *ys.values(), *((("cycle",),) if panel.cycles else ()))):
+            if not all(any(_has(df, n) for n in alts) for alts in panel.columns(gone)):
                 return False
             names = [_first(df, alts) for alts in ys.values()]
             if panel.cycles:
