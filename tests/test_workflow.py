@@ -43,8 +43,8 @@ def expected(groups: list[str]) -> dict[str, int]:
     runs = {r for g in groups for r in CONFIG["groups"][g]["runs"]}
     samples = {CONFIG["runs"][r]["sample"] for r in runs} | {
         s for g in groups for s in CONFIG["groups"][g].get("samples", [])}
-    return {"sample": len(samples), "lab": len(runs), "figures": len(groups),
-            "section": len(groups)}
+    return {"sample": len(samples), "lab": len(runs), "table": len(runs),
+            "figures": len(groups), "section": len(groups)}
 
 
 def dry_all(workdir: Path, level: str) -> None:

@@ -13,6 +13,7 @@ levels:
 quick_keeps_preset: [ea_max, loop1, loop2, loop3, loop_depth, cycles, oedo_max, oedo_strain]
 
 lmp: .venv/bin/lmp                 # or e.g. "srun .venv/bin/lmp" / "mpirun -np 4 .venv/bin/lmp"
+post: .venv/bin/tropdem-post
 python: .venv/bin/python
 
 # prepared samples (decks/prepare.in); the lab runs inherit these variables (phase, p0, f0 ...)

@@ -5,7 +5,7 @@
 
 Everything computed or drawn is tropdem-post's report pipeline (``tropdem-post report``,
 postprocess/tropdem_post/report.py): each run's merged table (``RUNDIR/table.csv``: thermo rows
-and dump frames), the figures of its test kind, the force network of its last frame, the
+and dump frames, the same as the workflow's rule table writes), the figures of its test kind, the force network of its last frame, the
 comparison figures of the runs (plots.compare, one colour per run) and ``DIR/README.md`` with
 the key numbers. This file only picks the group's figures out of what the report made and
 lists them in ``DIR/figures.txt``: one line per figure, ``path<TAB>what``, or
