@@ -30,6 +30,7 @@ samples:
   # paper's 71 % (Fig. 8) is out of reach of `target_fine` with this grading and fraction;
   # the samples are therefore not calibrated on the fine share (with target_fine 0.71 the
   # bracket would reach overlaps_max = N/2 = 2550 pairs, which tropdem_packing cannot place).
+  # (which preparation knob moves the fine share, measured at N = 1000-2000: validation/fine_share.md)
   # Table 1 drained, e = 0.71
   mix_e071:    {overlaps: {paper: 2000}, target_e: {paper: 0.71}}
   coarse_e071: {phase: coarse, target_e: {paper: 0.71}}
@@ -39,7 +40,8 @@ samples:
   f0d0_half:   {overlaps: {paper: 2000}, f0: 0.75, d0: 0.25e-3, target_e: {paper: 0.71}}
   f0d0_table2: {overlaps: {paper: 2000}, f0: 1.5, d0: 0.5e-3, target_e: {paper: 0.71}}
   f0d0_double: {overlaps: {paper: 2000}, f0: 3.0, d0: 1.0e-3, target_e: {paper: 0.71}}
-  # Fig. 15: oedometer, real e 1.06 and 1.51 through the factor 1.6 of Table 1
+  # Fig. 15: oedometer, real e 1.06 and 1.51 through the factor 1.6 of Table 1; loaded until
+  # p' = oedo_max (3 MPa: the paper compares up to p' = 3 MPa), unloaded to p0
   oedo_e066: {overlaps: {paper: 2000}, target_e: {paper: 0.6625}}
   oedo_e094: {overlaps: {paper: 2000}, target_e: {paper: 0.944}}
   # Fig. 16: drained, e = 0.71, three confining pressures (the paper does not list them; ours)
@@ -92,8 +94,15 @@ runs:
   cyc_a005: {sample: cyc_e062, deck: cyclic, label: "0.5 %", vars: {amplitude: 0.005, cycles: 50}}
   cyc_a010: {sample: cyc_e062, deck: cyclic, label: "1 %", vars: {amplitude: 0.010, cycles: 50}}
 
+# what the cheaper level costs in accuracy: this run at both levels, q and εv at these axial
+# strains (validation/report.py levels; target `levels`: make paper LEVEL=paper FIG=levels runs
+# the paper level's run; the report of either level has the comparison after the group's section)
+compare_levels: {run: drained_mixture, group: "7", reference: paper, cheap: fast,
+                 strains: [0.05, 0.10, 0.20]}
+
 # figure groups: one workflow target each (make paper FIG=N, any figure of the group);
-# `plots` are the tropdem-post figure kinds of the group (workflow/post.py)
+# `plots` are the figure kinds of the group (postprocess/tropdem_post/plots.py: KINDS), drawn
+# with the runs overlaid by tropdem-post report (workflow/post.py)
 groups:
   "5":  {title: "Fig. 5: fine share of the contacts vs overlapping pairs", figures: [5],
          samples: [ov0500, ov1000, ov1500, ov2000], runs: [], plots: []}
@@ -103,7 +112,7 @@ groups:
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
          runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true}
-  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logp]}
+  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logp, e-logsv, k0-sv]}
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],

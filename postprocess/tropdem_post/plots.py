@@ -76,6 +76,29 @@ def _first(df: pd.DataFrame, names: Sequence[str]) -> str | None:
     return next((n for n in names if _has(df, n)), None)
 
 
+# contact counts of a phase: the thermo's compute contact/phases values, the dump frames'
+PHASE_COUNTS = {"coarse": ("th_nc", "n_contacts_coarse"), "fine": ("th_nf", "n_contacts_fine")}
+
+
+def phase_absent(df: pd.DataFrame, phase: str) -> bool:
+    """Whether a run has no contact of ``phase`` at all (a pure sample: all coarse has no fine
+    contacts, all fine no coarse ones): its count columns are there and never above 0."""
+    counts = [df[n].to_numpy(dtype=float) for n in PHASE_COUNTS.get(phase, ()) if _has(df, n)]
+    return bool(counts) and not any((c[np.isfinite(c)] > 0).any() for c in counts)
+
+
+def _gone(ys: dict, df: pd.DataFrame) -> list[str]:
+    """The phases of a per-phase panel (``ys``) that the run has no contact of."""
+    return [ph for ph in ys if len(ys) > 1 and phase_absent(df, ph)]
+
+
+def absent_phases(kind: str, df: pd.DataFrame) -> list[str]:
+    """The phases of figure ``kind`` (panel or layout) that a run's table has no contact of:
+    the figure leaves their curves out and says so in the legend."""
+    kinds = [k for row in LAYOUTS[kind] for k in row] if kind in LAYOUTS else [kind]
+    return list(dict.fromkeys(ph for k in kinds for ph in _gone(PANELS[k].ys, df)))
+
+
 @dataclass(frozen=True)
 class Panel:
     """One panel kind: y(x) per phase. ``ys`` maps a phase to the columns to use, first
@@ -93,8 +116,10 @@ class Panel:
     title: str = ""
     hlines: tuple[float, ...] = field(default=())
 
-    def columns(self) -> tuple[tuple[str, ...], ...]:
-        return ((self.x,), *self.ys.values(), *((("cycle",),) if self.cycles else ()))
+    def columns(self, without: Sequence[str] = ()) -> tuple[tuple[str, ...], ...]:
+        """The column alternatives the panel needs (x, each phase but ``without``, cycle)."""
+        ys = [alts for ph, alts in self.ys.items() if ph not in without]
+        return ((self.x,), *ys, *((("cycle",),) if self.cycles else ()))
 
 
 PANELS: dict[str, Panel] = {
@@ -143,7 +168,7 @@ FIGURES: dict[str, tuple[str, ...]] = {
     "drained": ("q-ea", "ev-ea", "q-p", "e-logp", "zm-ea", "a-ea", "q-ea+ev-ea"),
     "undrained": ("q-p", "q-ea", "du-ea", "q-p+q-ea"),
     "cyclic": ("cyclic-q-ea", "cyclic-q-p", "pp0-n", "du-n", "pp0-n+du-n"),
-    "oedometer": ("e-logsv", "k0-sv"),
+    "oedometer": ("e-logp", "e-logsv", "k0-sv"),
 }
 KINDS = (*PANELS, *LAYOUTS)
 
@@ -198,7 +223,10 @@ def _draw_curves(ax, runs: Sequence[Run], panel: Panel) -> list:
     for k, run in enumerate(runs):
         df = run[1]
         drawn, tried = 0, []
+        absent = _gone(panel.ys, df)
         for phase, names in panel.ys.items():
+            if phase in absent:
+                continue                                 # a pure sample: no such contacts
             name = _first(df, names)
             if name is None and len(names) == 1:
                 column(run, names[0])                    # the message naming the column
@@ -224,8 +252,12 @@ def _draw_curves(ax, runs: Sequence[Run], panel: Panel) -> list:
                 marked = True
         if not drawn:
             raise _no_data(run, panel.x, tried, panel.logx)
+        none = f"no {' or '.join(absent)} contacts" if absent else ""
         if many:
-            handles.append(Line2D([], [], color=f"C{k}", label=run[0]))
+            handles.append(Line2D([], [], color=f"C{k}",
+                                  label=f"{run[0]} ({none})" if none else run[0]))
+        elif none:
+            handles.append(Line2D([], [], linestyle="none", label=none))
     if many:
         handles += [Line2D([], [], color="0.3", linestyle=PHASE_LINES[ph],
                            label=f"{PHASE_TEXT[ph]} contacts") for ph in panel.ys]
@@ -346,9 +378,11 @@ def available(kind: str, runs: Sequence[Run]) -> bool:
         panel = PANELS[k]
         for run in runs:
             df = run[1]
-            if not all(any(_has(df, n) for n in alts) for alts in panel.columns()):
+            gone = _gone(panel.ys, df)
+            ys = {ph: alts for ph, alts in panel.ys.items() if ph not in gone}
+            if not all(any(_has(df, n) for n in alts) for alts in panel.columns(gone)):
                 return False
-            names = [_first(df, alts) for alts in panel.ys.values()]
+            names = [_first(df, alts) for alts in ys.values()]
             if panel.cycles:
                 names = names[:1]
             if not any(len(_xy(run, panel.x, n, 1.0, 1.0, panel.logx)[0]) for n in names if n):
