@@ -124,6 +124,45 @@ def periodic_copy(runs: Path, sample: str, p0: float, hold: int = 30000,
     return dst
 
 
+def _voxels(x, r, lo, hi, h: float | None = None):
+    """Solid voxels of the box [lo, hi] (voxel size about h, default d_min/8): a boolean grid,
+    True where the voxel centre lies inside a sphere, and the voxel-centre coordinates per axis."""
+    h = float(h or r.min() / 4.0)
+    n = np.ceil((hi - lo) / h).astype(int)
+    step = (hi - lo) / n
+    solid = np.zeros(n, dtype=bool)
+    axes = [lo[k] + (np.arange(n[k]) + 0.5) * step[k] for k in range(3)]
+    for c, rad in zip(x, r):
+        a = [np.searchsorted(axes[k], c[k] - rad) for k in range(3)]
+        b = [np.searchsorted(axes[k], c[k] + rad) for k in range(3)]
+        if any(b[k] <= a[k] for k in range(3)):
+            continue
+        gx, gy, gz = (axes[k][a[k]:b[k]] - c[k] for k in range(3))
+        inside = gx[:, None, None] ** 2 + gy[None, :, None] ** 2 + gz[None, None, :] ** 2 <= rad * rad
+        solid[a[0]:b[0], a[1]:b[1], a[2]:b[2]] |= inside
+    return solid, axes
+
+
+PROFILE_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 5.0)
+
+
+def profile(particles, d50: float, edges=PROFILE_EDGES, h: float | None = None) -> dict:
+    """Solid fraction against the distance from the nearest wall (the wall planes taken as the
+    particles' extent, as interior()): the voxels of the whole cell binned by that distance, in
+    units of d50 between `edges` (the last bin ends at the centre if it is nearer). Returns
+    edges and fraction (NaN for an empty bin)."""
+    x, r = particles.x, particles.radius
+    lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
+    solid, axes = _voxels(x, r, lo, hi, h)
+    dist = [np.minimum(a - lo[k], hi[k] - a) for k, a in enumerate(axes)]
+    near = np.minimum(np.minimum(dist[0][:, None, None], dist[1][None, :, None]),
+                      dist[2][None, None, :]) / d50
+    k = np.digitize(near, edges) - 1
+    frac = np.array([solid[k == j].mean() if np.any(k == j) else np.nan
+                     for j in range(len(edges) - 1)])
+    return {"edges": np.asarray(edges), "fraction": frac}
+
+
 def interior(particles, contacts, margin: float, h: float | None = None) -> dict:
     """Void ratio and Love–Weber stress of the sub-volume of a wall-cell frame at `margin` (m)
     from every wall, away from the boundary layer.
@@ -139,19 +178,7 @@ def interior(particles, contacts, margin: float, h: float | None = None) -> dict
     hi = (x + r[:, None]).max(axis=0) - margin
     if np.any(hi <= lo):
         raise ValueError(f"margin {margin} m leaves no interior")
-    h = float(h or r.min() / 4.0)
-    n = np.ceil((hi - lo) / h).astype(int)
-    step = (hi - lo) / n
-    solid = np.zeros(n, dtype=bool)
-    axes = [lo[k] + (np.arange(n[k]) + 0.5) * step[k] for k in range(3)]
-    for c, rad in zip(x, r):
-        a = [np.searchsorted(axes[k], c[k] - rad) for k in range(3)]
-        b = [np.searchsorted(axes[k], c[k] + rad) for k in range(3)]
-        if any(b[k] <= a[k] for k in range(3)):
-            continue
-        gx, gy, gz = (axes[k][a[k]:b[k]] - c[k] for k in range(3))
-        inside = gx[:, None, None] ** 2 + gy[None, :, None] ** 2 + gz[None, None, :] ** 2 <= rad * rad
-        solid[a[0]:b[0], a[1]:b[1], a[2]:b[2]] |= inside
+    solid, _ = _voxels(x, r, lo, hi, h)
     e = 1.0 / solid.mean() - 1.0
     centre_in = {int(i) for i, c in zip(particles.ids, x) if np.all(c > lo) and np.all(c < hi)}
     w = 0.5 * (np.fromiter((int(i) in centre_in for i in contacts.id1), float, len(contacts))
@@ -244,6 +271,7 @@ def analyse(runs: Path, sample: str, p0: float) -> dict:
             out[key] = interior(*first, margin * d50)
         except ValueError:
             out[key] = None
+    out["profile"] = profile(first[0], d50)
     out["q_walls"], out["q_periodic"] = res["walls"]["q"][:m], res["periodic"]["q"][:m]
     out["ev_walls"], out["ev_periodic"] = res["walls"]["ev"][:m], res["periodic"]["ev"][:m]
     return out
@@ -266,6 +294,10 @@ def main(argv=None) -> int:
         if r[key] is not None:
             print(f"wall sample {key} ({'0.5' if key == 'bulk' else '2'} d50 from the walls): "
                   f"e {r[key]['e']:.3f}, p {r[key]['p'] / 1e3:.1f} kPa")
+    pr = r["profile"]
+    print("wall sample's solid fraction against the distance from the nearest wall (d50):")
+    print(" ".join(f"{a:g}-{b:g}: {f:.3f}" for a, b, f in zip(pr["edges"][:-1], pr["edges"][1:],
+                                                            pr["fraction"])))
     print("| eps_a | q walls (kPa) | q periodic (kPa) | eps_v walls | eps_v periodic |")
     print("|---|---|---|---|---|")
     for k in range(0, len(r["grid"]), 4):

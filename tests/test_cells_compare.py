@@ -82,3 +82,63 @@ def test_walls_and_periodic_on_the_same_sample(tmp_path):
     # both are sheared: q grows along the branch in both cells
     assert r["q_walls"][-1] > 0.1 * r["p0"] and r["q_periodic"][-1] > 0.3 * r["p0"]
     assert np.all(np.isfinite(r["ev_walls"])) and np.all(np.isfinite(r["ev_periodic"]))
+
+
+def test_profile_against_monte_carlo():
+    """profile() (voxels binned by the distance from the nearest wall) against an independent
+    Monte Carlo estimate: uniform random points in the cell, each tested against every sphere,
+    binned by its own distance from the nearest wall plane (planes at the spheres' extent)."""
+    rng = np.random.default_rng(7)
+    n = 60
+    r = rng.uniform(1e-3, 2e-3, n)
+    x = rng.uniform(0.0, 0.02, (n, 3))
+    parts = particles_from_arrays(np.arange(1, n + 1), r, x)
+    d50 = 3e-3
+    edges = (0.0, 0.25, 0.5, 1.0, 2.0, 5.0)
+    pr = cells_compare.profile(parts, d50, edges=edges, h=2e-4)
+    lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
+    pts = rng.uniform(lo, hi, (200_000, 3))
+    inside = np.zeros(len(pts), dtype=bool)
+    for c, rad in zip(x, r):
+        inside |= ((pts - c) ** 2).sum(axis=1) <= rad * rad
+    near = np.minimum(pts - lo, hi - pts).min(axis=1) / d50
+    for j in range(len(edges) - 1):
+        sel = (near >= edges[j]) & (near < edges[j + 1])
+        if sel.sum() < 2000:
+            continue
+        f = inside[sel].mean()
+        sigma = np.sqrt(f * (1 - f) / sel.sum())
+        assert pr["fraction"][j] == pytest.approx(f, abs=4 * sigma + 0.005), (edges[j], f)
+
+
+@pytest.mark.slow
+def test_slow_wall_servo_gives_a_uniform_sample(tmp_path):
+    """The wall cell's compaction at the quick preset's wall speed cap (servo_vmax = 1 m/s)
+    sweeps the loose cloud into a dense shell that jams before the core is compacted: core
+    (2 d50 inside the walls) looser than the bulk (0.5 d50 inside), and carrying less than p0
+    (bench/CELLS.md: measured at N = 400, core e 1.077 against bulk 0.807, core p 50 kPa). At
+    the paper preset's cap, 0.1 m/s, the sample is uniform beyond the first layer (measured
+    core e 0.803 against 0.799, core p 151 kPa: the N = 400 core is a cube of 2 d50)."""
+    from tropdem_post.contacts import read_contacts
+    from tropdem_post.particles import read_particles
+    state = {}
+    for vmax in ("1.0", "0.1"):
+        runs = tmp_path / f"v{vmax}"
+        runs.mkdir()
+        cells_compare.deck("prepare", runs, {"preset": "quick", "sample": "s",
+                                             "servo_vmax": vmax, "comp_max": "80"})
+        samples = runs / "samples"
+        pf = next(read_particles(str(samples / "s.particles.dump")))
+        cf = next(read_contacts(str(samples / "s.contacts.dump")))
+        d50 = float(cells_compare.json.loads((samples / "s.json").read_text())["d50"])
+        state[vmax] = {k: cells_compare.interior(pf, cf, m * d50) for k, m in (("bulk", 0.5), ("core", 2.0))}
+        state[vmax]["profile"] = cells_compare.profile(pf, d50, edges=(0.5, 1.0, 1.5, 3.0))["fraction"]
+    fast, slow = state["1.0"], state["0.1"]
+    p0 = 100e3
+    assert fast["core"]["e"] > fast["bulk"]["e"] + 0.15 and fast["core"]["p"] < 0.7 * p0
+    assert abs(slow["core"]["e"] - slow["bulk"]["e"]) < 0.05 and slow["core"]["p"] > 0.8 * p0
+    # solid fraction 1.5-3 d50 from the walls against 0.5-1 d50: the fast compaction's shell is
+    # denser than its core (measured 0.586 against 0.514), the slow one's much less (0.585
+    # against 0.554)
+    drop = {k: v["profile"][0] - v["profile"][2] for k, v in (("fast", fast), ("slow", slow))}
+    assert drop["fast"] > 0.05 and drop["slow"] < drop["fast"] - 0.025
