@@ -10,7 +10,8 @@ ea_max = 3 % unless given). The wall sample's state away from its walls (`interi
 and Love-Weber stress of a sub-volume, from the dumps) tells whether both cells start from the
 same bulk state.
 
-    .venv/bin/python bench/cells_compare.py [--preset quick] [--runs DIR] [--squeeze] [-var NAME VALUE ...]
+    .venv/bin/python bench/cells_compare.py [--preset quick] [--runs DIR] [--squeeze]
+        [--prepare-periodic RATE] [-var NAME VALUE ...]
 """
 from __future__ import annotations
 
@@ -209,8 +210,11 @@ def interior_curve(run: Path, margin: float) -> dict[str, np.ndarray]:
 
 
 def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = None,
-            squeeze: bool = False) -> dict:
-    """Prepare (if needed), convert, run both cells; returns the curves and their differences."""
+            squeeze: bool = False, prepare_periodic: str | None = None) -> dict:
+    """Prepare (if needed), convert, run both cells; returns the curves and their differences.
+    With prepare_periodic (a max/rate, 1/s), the periodic cell's sample is not a copy of the
+    wall sample but prepared by the same procedure in the periodic cell (prepare.in -var cell
+    periodic, that servo_rate in the compaction only)."""
     extra = dict(extra or {})
     # the monotonic branch only, to a few % of axial strain
     extra.setdefault("ea_max", "0.03")
@@ -228,7 +232,13 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
         bulk_e = interior(next(read_particles(str(samples / f"{sample}.particles.dump"))),
                           next(read_contacts(str(samples / f"{sample}.contacts.dump"))),
                           0.5 * d50)["e"]
-    conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
+    if prepare_periodic is not None:
+        conv = f"cells_{preset}_periodic_p{p0 / 1e3:g}kPa"
+        if not (runs / "samples" / f"{conv}.restart").exists():
+            deck("prepare", runs, {"preset": preset, **extra, "cell": "periodic", "sample": conv,
+                                   "servo_rate": prepare_periodic})
+    else:
+        conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
     base = {"preset": preset, **extra}
     deck("triaxial_drained", runs, {**base, "sample": sample, "name": "drained_walls"})
     deck("triaxial_drained", runs, {**base, "cell": "periodic", "sample": conv,
@@ -283,11 +293,15 @@ def main(argv=None) -> int:
     ap.add_argument("--runs", default=str(ROOT / "runs" / "cells_compare"))
     ap.add_argument("--squeeze", action="store_true",
                     help="scale the periodic copy to the wall sample's bulk e before re-consolidating")
+    ap.add_argument("--prepare-periodic", metavar="RATE",
+                    help="prepare the periodic sample in the periodic cell (compaction max/rate RATE, 1/s) "
+                         "instead of copying the wall sample")
     ap.add_argument("-var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
     runs = Path(args.runs)
     runs.mkdir(parents=True, exist_ok=True)
-    r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze)
+    r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze,
+                prepare_periodic=args.prepare_periodic)
     print(f"size: d50/L = {r['d50'] / r['L']:.4f} (L = cube root of the wall cell's volume)")
     print(f"e0 walls {r['e0'][0]:.4f} periodic {r['e0'][1]:.4f}")
     for key in ("bulk", "core"):
