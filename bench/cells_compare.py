@@ -10,7 +10,8 @@ ea_max = 3 % unless given). The wall sample's state away from its walls (`interi
 and Love-Weber stress of a sub-volume, from the dumps) tells whether both cells start from the
 same bulk state.
 
-    .venv/bin/python bench/cells_compare.py [--preset quick] [--runs DIR] [--squeeze] [-var NAME VALUE ...]
+    .venv/bin/python bench/cells_compare.py [--preset quick] [--runs DIR] [--squeeze]
+        [--prepare-periodic RATE] [-var NAME VALUE ...]
 """
 from __future__ import annotations
 
@@ -124,6 +125,45 @@ def periodic_copy(runs: Path, sample: str, p0: float, hold: int = 30000,
     return dst
 
 
+def _voxels(x, r, lo, hi, h: float | None = None):
+    """Solid voxels of the box [lo, hi] (voxel size about h, default d_min/8): a boolean grid,
+    True where the voxel centre lies inside a sphere, and the voxel-centre coordinates per axis."""
+    h = float(h or r.min() / 4.0)
+    n = np.ceil((hi - lo) / h).astype(int)
+    step = (hi - lo) / n
+    solid = np.zeros(n, dtype=bool)
+    axes = [lo[k] + (np.arange(n[k]) + 0.5) * step[k] for k in range(3)]
+    for c, rad in zip(x, r):
+        a = [np.searchsorted(axes[k], c[k] - rad) for k in range(3)]
+        b = [np.searchsorted(axes[k], c[k] + rad) for k in range(3)]
+        if any(b[k] <= a[k] for k in range(3)):
+            continue
+        gx, gy, gz = (axes[k][a[k]:b[k]] - c[k] for k in range(3))
+        inside = gx[:, None, None] ** 2 + gy[None, :, None] ** 2 + gz[None, None, :] ** 2 <= rad * rad
+        solid[a[0]:b[0], a[1]:b[1], a[2]:b[2]] |= inside
+    return solid, axes
+
+
+PROFILE_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 5.0)
+
+
+def profile(particles, d50: float, edges=PROFILE_EDGES, h: float | None = None) -> dict:
+    """Solid fraction against the distance from the nearest wall (the wall planes taken as the
+    particles' extent, as interior()): the voxels of the whole cell binned by that distance, in
+    units of d50 between `edges` (the last bin ends at the centre if it is nearer). Returns
+    edges and fraction (NaN for an empty bin)."""
+    x, r = particles.x, particles.radius
+    lo, hi = (x - r[:, None]).min(axis=0), (x + r[:, None]).max(axis=0)
+    solid, axes = _voxels(x, r, lo, hi, h)
+    dist = [np.minimum(a - lo[k], hi[k] - a) for k, a in enumerate(axes)]
+    near = np.minimum(np.minimum(dist[0][:, None, None], dist[1][None, :, None]),
+                      dist[2][None, None, :]) / d50
+    k = np.digitize(near, edges) - 1
+    frac = np.array([solid[k == j].mean() if np.any(k == j) else np.nan
+                     for j in range(len(edges) - 1)])
+    return {"edges": np.asarray(edges), "fraction": frac}
+
+
 def interior(particles, contacts, margin: float, h: float | None = None) -> dict:
     """Void ratio and Love–Weber stress of the sub-volume of a wall-cell frame at `margin` (m)
     from every wall, away from the boundary layer.
@@ -139,19 +179,7 @@ def interior(particles, contacts, margin: float, h: float | None = None) -> dict
     hi = (x + r[:, None]).max(axis=0) - margin
     if np.any(hi <= lo):
         raise ValueError(f"margin {margin} m leaves no interior")
-    h = float(h or r.min() / 4.0)
-    n = np.ceil((hi - lo) / h).astype(int)
-    step = (hi - lo) / n
-    solid = np.zeros(n, dtype=bool)
-    axes = [lo[k] + (np.arange(n[k]) + 0.5) * step[k] for k in range(3)]
-    for c, rad in zip(x, r):
-        a = [np.searchsorted(axes[k], c[k] - rad) for k in range(3)]
-        b = [np.searchsorted(axes[k], c[k] + rad) for k in range(3)]
-        if any(b[k] <= a[k] for k in range(3)):
-            continue
-        gx, gy, gz = (axes[k][a[k]:b[k]] - c[k] for k in range(3))
-        inside = gx[:, None, None] ** 2 + gy[None, :, None] ** 2 + gz[None, None, :] ** 2 <= rad * rad
-        solid[a[0]:b[0], a[1]:b[1], a[2]:b[2]] |= inside
+    solid, _ = _voxels(x, r, lo, hi, h)
     e = 1.0 / solid.mean() - 1.0
     centre_in = {int(i) for i, c in zip(particles.ids, x) if np.all(c > lo) and np.all(c < hi)}
     w = 0.5 * (np.fromiter((int(i) in centre_in for i in contacts.id1), float, len(contacts))
@@ -182,8 +210,11 @@ def interior_curve(run: Path, margin: float) -> dict[str, np.ndarray]:
 
 
 def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = None,
-            squeeze: bool = False) -> dict:
-    """Prepare (if needed), convert, run both cells; returns the curves and their differences."""
+            squeeze: bool = False, prepare_periodic: str | None = None) -> dict:
+    """Prepare (if needed), convert, run both cells; returns the curves and their differences.
+    With prepare_periodic (a max/rate, 1/s), the periodic cell's sample is not a copy of the
+    wall sample but prepared by the same procedure in the periodic cell (prepare.in -var cell
+    periodic, that servo_rate in the compaction only)."""
     extra = dict(extra or {})
     # the monotonic branch only, to a few % of axial strain
     extra.setdefault("ea_max", "0.03")
@@ -201,7 +232,13 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
         bulk_e = interior(next(read_particles(str(samples / f"{sample}.particles.dump"))),
                           next(read_contacts(str(samples / f"{sample}.contacts.dump"))),
                           0.5 * d50)["e"]
-    conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
+    if prepare_periodic is not None:
+        conv = f"cells_{preset}_periodic_p{p0 / 1e3:g}kPa"
+        if not (runs / "samples" / f"{conv}.restart").exists():
+            deck("prepare", runs, {"preset": preset, **extra, "cell": "periodic", "sample": conv,
+                                   "servo_rate": prepare_periodic})
+    else:
+        conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
     base = {"preset": preset, **extra}
     deck("triaxial_drained", runs, {**base, "sample": sample, "name": "drained_walls"})
     deck("triaxial_drained", runs, {**base, "cell": "periodic", "sample": conv,
@@ -244,6 +281,7 @@ def analyse(runs: Path, sample: str, p0: float) -> dict:
             out[key] = interior(*first, margin * d50)
         except ValueError:
             out[key] = None
+    out["profile"] = profile(first[0], d50)
     out["q_walls"], out["q_periodic"] = res["walls"]["q"][:m], res["periodic"]["q"][:m]
     out["ev_walls"], out["ev_periodic"] = res["walls"]["ev"][:m], res["periodic"]["ev"][:m]
     return out
@@ -255,17 +293,25 @@ def main(argv=None) -> int:
     ap.add_argument("--runs", default=str(ROOT / "runs" / "cells_compare"))
     ap.add_argument("--squeeze", action="store_true",
                     help="scale the periodic copy to the wall sample's bulk e before re-consolidating")
+    ap.add_argument("--prepare-periodic", metavar="RATE",
+                    help="prepare the periodic sample in the periodic cell (compaction max/rate RATE, 1/s) "
+                         "instead of copying the wall sample")
     ap.add_argument("-var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
     runs = Path(args.runs)
     runs.mkdir(parents=True, exist_ok=True)
-    r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze)
+    r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze,
+                prepare_periodic=args.prepare_periodic)
     print(f"size: d50/L = {r['d50'] / r['L']:.4f} (L = cube root of the wall cell's volume)")
     print(f"e0 walls {r['e0'][0]:.4f} periodic {r['e0'][1]:.4f}")
     for key in ("bulk", "core"):
         if r[key] is not None:
             print(f"wall sample {key} ({'0.5' if key == 'bulk' else '2'} d50 from the walls): "
                   f"e {r[key]['e']:.3f}, p {r[key]['p'] / 1e3:.1f} kPa")
+    pr = r["profile"]
+    print("wall sample's solid fraction against the distance from the nearest wall (d50):")
+    print(" ".join(f"{a:g}-{b:g}: {f:.3f}" for a, b, f in zip(pr["edges"][:-1], pr["edges"][1:],
+                                                            pr["fraction"])))
     print("| eps_a | q walls (kPa) | q periodic (kPa) | eps_v walls | eps_v periodic |")
     print("|---|---|---|---|---|")
     for k in range(0, len(r["grid"]), 4):
