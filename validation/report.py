@@ -473,9 +473,9 @@ def levels_section(cfg: dict) -> str:
     prov = provenance([r.dir / "summary.json" for r in runs.values()])
     out = [f"## {levels_title(cfg)}", "",
            f"The same sample and run (`{c['run']}`, workflow/config.yaml) at the two levels, "
-           f"which differ only in the inertial number; section written {prov['written']} at "
-           f"commit {prov['commit']} on {prov['machine']} (the decks do not record the commit "
-           "a run was made with: the finishing date identifies it).", "", "**Runs**", ""]
+           f"which differ only in the inertial number; runs made at commit "
+           f"{prov['run_commits']}; section written {prov['written']} at commit "
+           f"{prov['commit']} on {prov['machine']}.", "", "**Runs**", ""]
     rows = []
     for lv, r in runs.items():
         if not r.ok:
@@ -534,11 +534,26 @@ def machine() -> str:
     return f"{socket.gethostname()} ({cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()})"
 
 
+def run_commits(paths: list[Path]) -> str:
+    """The commits the summaries say their runs were made at (tropdem_json's tropdem_commit),
+    'not recorded' for summaries written before it was recorded or without the launcher."""
+    seen = []
+    for p in paths:
+        if p.is_file():
+            c = str(json.loads(p.read_text()).get("tropdem_commit", "unknown"))
+            c = "not recorded" if c == "unknown" else c
+            if c not in seen:
+                seen.append(c)
+    return ", ".join(seen) or "–"
+
+
 def provenance(paths: list[Path]) -> dict:
     stamps = [p.stat().st_mtime for p in paths if p.is_file()]
     fmt = lambda s: dt.datetime.fromtimestamp(s, dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")  # noqa: E731
-    dirty = git("status", "--porcelain", "--untracked-files=no")
+    # the report's own outputs (validation/, tracked) being rewritten is not a dirty tree
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!validation")
     return {"runs": (f"{fmt(min(stamps))} – {fmt(max(stamps))}" if stamps else "–"),
+            "run_commits": run_commits(paths),
             "written": fmt(dt.datetime.now(dt.timezone.utc).timestamp()),
             "commit": git("rev-parse", "--short", "HEAD") + (" (with uncommitted changes)" if dirty else ""),
             "machine": machine()}
@@ -573,8 +588,9 @@ def section(cfg: dict, level: str, group: str, report_dir: Path) -> str:
                                             if r.ok and "inertial_target" in r.summary), "–")
     out = [f"## {g['title']}", "",
            f"Level `{level}` (preset {lv['preset']}, I = {inertial}); "
-           f"runs finished {prov['runs']}; section written {prov['written']} at commit "
-           f"{prov['commit']} on {prov['machine']}.", "", "**Figures**", ""]
+           f"runs finished {prov['runs']} at commit {prov['run_commits']}; section written "
+           f"{prov['written']} at commit {prov['commit']} on {prov['machine']}.", "",
+           "**Figures**", ""]
     out += figure_lines(Path(lv["out"]), group, report_dir) + [""]
     out += ["**Claims**", "", table_md(["paper", "claim (our words)", "measured", "verdict"],
                                        [[f"Fig. {c['fig']}", c["text"], c["numbers"] or "–",

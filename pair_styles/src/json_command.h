@@ -3,6 +3,9 @@
      tropdem_json FILE key value [key value ...]
    values that parse as numbers are written as numbers, others as strings (the decks'
    sample and run summaries; LAMMPS' print cannot substitute variables inside quotes).
+   Provenance keys follow: tropdem_commit (environment TROPDEM_COMMIT, set by the tropdem
+   launcher to the deck's git commit; "unknown" without it), lammps_version, mpi_ranks, host,
+   written_utc.
 ------------------------------------------------------------------------- */
 #ifndef TROPDEM_JSON_COMMAND_H
 #define TROPDEM_JSON_COMMAND_H

@@ -15,6 +15,7 @@ wheel's behaviour.
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from importlib import metadata
 from pathlib import Path
@@ -86,10 +87,42 @@ def lammps_command(args: list[str], nprocs: int = 1, bin_dir: str | os.PathLike[
     return cmd
 
 
+def _git(folder: Path, *args: str) -> str:
+    """Output of git in ``folder`` ('' if git or the repository is missing)."""
+    try:
+        return subprocess.run(["git", "-C", str(folder), *args], capture_output=True, text=True,
+                              timeout=10).stdout.strip() if folder.is_dir() else ""
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def input_commit(args: list[str]) -> str:
+    """The commit of the repository holding the input deck (``-in FILE`` / ``-i FILE``):
+    ``<short hash>``, ``+dirty`` appended if files of the decks or the plugin are modified
+    (tracked files only; run outputs elsewhere do not count), '' outside a git checkout or
+    without ``-in``. What ``tropdem_json`` records as ``tropdem_commit``."""
+    deck = next((args[i + 1] for i, a in enumerate(args[:-1]) if a in ("-in", "-i")), None)
+    if deck is None:
+        return ""
+    folder = Path(deck).resolve().parent
+    head = _git(folder, "rev-parse", "--short=12", "HEAD")
+    if not head:
+        return ""
+    top = Path(_git(folder, "rev-parse", "--show-toplevel") or folder)
+    dirty = _git(top, "status", "--porcelain", "--untracked-files=no", "--",
+                 "decks", "pair_styles")
+    return head + ("+dirty" if dirty else "")
+
+
 def exec_lmp(args: list[str]) -> None:
-    """Replace this process with the LAMMPS binary run on ``args`` (never returns)."""
+    """Replace this process with the LAMMPS binary run on ``args`` (never returns). The
+    deck's commit goes to the run's summaries through TROPDEM_COMMIT (unless already set)."""
     binary = lammps_binary()
     os.environ.update(binary_env())
+    if "TROPDEM_COMMIT" not in os.environ:
+        commit = input_commit(list(args))
+        if commit:
+            os.environ["TROPDEM_COMMIT"] = commit
     sys.stdout.flush()
     sys.stderr.flush()
     os.execv(str(binary), [str(binary)] + list(args))
