@@ -79,6 +79,13 @@ void PairGranularTropdem::allocate()
 }
 
 namespace {
+// Comm::multi_reduce (set by `comm_modify reduce/multi`, never cleared) is protected and has no
+// accessor; a class derived from Comm may name it, which gives a pointer to that member of
+// Comm (standard C++, the layout is that of the public comm.h the plugin is built against)
+struct CommReduceFlag : Comm {
+  static int Comm::*member() { return &CommReduceFlag::multi_reduce; }
+};
+
 // the value of a keyword that takes one of a few names; an unknown name is an error listing them
 int keyword_choice(Error *error, const char *keyword, const char *value,
                    std::initializer_list<std::pair<const char *, int>> options)
@@ -189,6 +196,16 @@ void PairGranularTropdem::init_style()
   tropdem::require_spheres(lmp, "pair_style granular/tropdem", true);
   if (!comm->ghost_velocity)
     error->all(FLERR, "Pair granular/tropdem requires ghost velocities: use 'comm_modify vel yes'");
+  // reduce/multi cuts each size collection's ghost cut-off to its interactions with equal or
+  // smaller collections: enough for a newton-on list, where the pair of a large and a small
+  // sphere on two ranks is computed where the small one is owned, but the newton-off list
+  // below computes it on both ranks, so the rank owning the large sphere would miss the small
+  // ghosts touching it (wrong forces, no warning from LAMMPS)
+  if (comm->mode == Comm::MULTI && comm->*CommReduceFlag::member())
+    error->all(FLERR,
+               "Pair granular/tropdem does not support 'comm_modify reduce/multi' (the ghost "
+               "cut-offs it reduces miss small spheres touching a large one on another rank): "
+               "use 'comm_modify mode multi' without reduce/multi");
 
   // half list with newton off: every pair with an owned atom is in that atom's own list, so
   // each contact's history lives on the rank that owns it (see fix_contact_memory.h)
