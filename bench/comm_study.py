@@ -1,132 +1,205 @@
 #!/usr/bin/env python3
-"""2-rank communication at paper size: ghost atoms per rank (deterministic)
-and LAMMPS' timing breakdown (noisy on a shared machine) for `comm_modify mode multi` with and
-without `reduce/multi`, processor grids and a `balance` along the longest axis, on the
-paper-size sample of bench/timestep_study.py (N = 5100, D_max/D_min = 10, mixture, walls).
+"""2-rank efficiency of the drained deck at paper size: settings of communication, processor
+grid, newton and load balance, measured in the deck itself.
 
-    .venv/bin/python bench/timestep_study.py --level paper     # makes the sample first
-    .venv/bin/python bench/comm_study.py [--steps 600] [--repeats 2]
+    .venv/bin/python bench/comm_study.py [--sizes 5100 20000] [--steps 3000] [--repeats 3]
 
-Writes bench/comm.md (included in bench/RESULTS.md by run_bench.py). Each case is also run
-for 0 steps with a force dump, against the 1-rank forces (the physics must not depend on the
-ranks).
+Each case runs `decks/triaxial_drained.in -var preset paper` (mixture, walls, I = 1e-4) on the
+same prepared sample for about --steps steps (a short `ea_max`; one thermo row and one frame, as
+a paper-length test writes one every ~1350 steps), from a copy of decks/ with the case's
+settings patched in (bench/_packings/comm/decks_<case>/). The samples are prepared first if
+missing (decks/prepare.in, N = 5100: a few minutes; N = 20 000: about half an hour on a busy
+machine). Runs are interleaved: each repeat runs every case once, in a shuffled order, and the
+tables give ratios to the 1-rank run of the same repeat (median over the repeats), so a busy
+period of the shared machine falls on all cases alike. Rank independence: the deck's end state
+(summary.json: q, p, ε_v, contact counts) against the 1-rank run.
+
+Writes bench/comm.md (included in bench/RESULTS.md by run_bench.py) and the raw numbers to
+bench/_packings/comm/comm_<time>.json.
 """
 from __future__ import annotations
 
 import argparse
-import re
+import datetime as _dt
+import json
+import random
+import shutil
+import statistics
+import subprocess
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 from lmp import run_lammps  # noqa: E402
 
-import numpy as np  # noqa: E402
-import tropdem_post as tp  # noqa: E402
+WORK = HERE / "_packings" / "comm"
+DECKS = ROOT / "decks"
+# the paper preset at N (the number of overlapping pairs in proportion: 1500 for 5100)
+SAMPLE_VARS = {5100: {}, 20000: {"N": 20000, "overlaps": 5900}}
 
-WORK = HERE / "_packings" / "timestep"
-SAMPLE = WORK / "paper" / "samples" / "A.restart"
-DT = 3.537e-6      # dtfactor 0.4 for r_min = 2 mm, E = 370 MPa
-
+# label, ranks, lines before read_restart, replacement of the comm_modify line, lines after
+# the system settings
+BASE_COMM = "comm_modify mode multi vel yes"
 CASES = [
-    # label, ranks, processors grid, comm_modify extra, balance
-    ("1 rank", 1, "* * *", "", ""),
-    ("2 ranks, mode multi", 2, "* * *", "", ""),
-    ("2 ranks, multi + reduce/multi", 2, "* * *", "reduce/multi", ""),
-    ("2 ranks, grid 2x1x1", 2, "2 1 1", "", ""),
-    ("2 ranks, grid 1x1x2", 2, "1 1 2", "", ""),
-    ("2 ranks, reduce/multi + balance", 2, "* * *", "reduce/multi", "balance 1.05 shift xyz 10 1.02"),
+    ("1 rank (decks)", 1, "", BASE_COMM, ""),
+    ("2 ranks (decks: multi, newton on, grid auto)", 2, "", BASE_COMM, ""),
+    ("2 ranks, comm_modify mode single", 2, "", "comm_modify mode single vel yes", ""),
+    ("2 ranks, newton off", 2, "newton off", BASE_COMM, ""),
+    ("2 ranks, processors 2 1 1", 2, "processors 2 1 1", BASE_COMM, ""),
+    ("2 ranks, processors 1 1 2", 2, "processors 1 1 2", BASE_COMM, ""),
+    ("2 ranks, balance shift", 2, "", BASE_COMM, "balance 1.0 shift xyz 20 1.01"),
+    ("2 ranks, newton off + balance", 2, "newton off", BASE_COMM, "balance 1.0 shift xyz 20 1.01"),
 ]
 
 
-def script(grid: str, comm: str, balance: str, steps: int, dump: str = "") -> str:
-    return f"""units si
-atom_style sphere
-processors {grid}
-read_restart {SAMPLE}
-fix cell all tropdem/cell
-neighbor 2e-3 multi
-neigh_modify every 1 delay 0 check yes
-comm_modify mode multi vel yes {comm}
-fix nve all nve/sphere
-fix damp all damping/cundall 0.7 0.7
-timestep {DT!r}
-{balance}
-timer full
-{dump}
-run {steps}
-"""
+def slug(label: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in label).strip("_")[:40]
 
 
-def forces(n: int, grid: str, comm: str, bal: str) -> np.ndarray:
-    """Forces (N, 3) by atom id after `run 0` (a particle dump read with tropdem_post)."""
-    d = WORK / "comm"
-    dump = ("dump f all custom 1 forces.dump id type radius x y z fx fy fz\n"
-            "dump_modify f format float %.17g sort id")
-    run_lammps(script(grid, comm, bal, 0, dump), d, nprocs=n, name="in.forces")
-    fr = next(iter(tp.read_particles(d / "forces.dump")))
-    return np.column_stack([fr.extra["fx"], fr.extra["fy"], fr.extra["fz"]])[np.argsort(fr.ids)]
+def patched_decks(label: str, before: str, comm: str, after: str) -> Path:
+    """A copy of decks/ with the case's settings (checked: each patch must apply)."""
+    d = WORK / f"decks_{slug(label)}"
+    if d.exists():
+        shutil.rmtree(d)
+    shutil.copytree(DECKS, d)
+    load = d / "common" / "lab_load.in"
+    t = load.read_text()
+    anchor = "units si\natom_style sphere\n"
+    assert anchor in t, "lab_load.in changed: no 'units si / atom_style sphere'"
+    load.write_text(t.replace(anchor, (before + "\n" if before else "") + anchor, 1))
+    system = d / "common" / "system.in"
+    t = system.read_text()
+    assert BASE_COMM in t, "system.in changed: no comm_modify line"
+    t = t.replace(BASE_COMM, comm, 1) + "\ntimer full\n" + (after + "\n" if after else "")
+    system.write_text(t)
+    return d
 
 
-def parse(out: str) -> dict:
-    r = {}
-    for key in ("Nlocal", "Nghost", "Neighs"):
-        m = re.findall(rf"^{key}:\s+([\d.e+]+) ave\s+([\d.e+]+) max\s+([\d.e+]+) min", out, re.M)
-        if m:
-            r[key] = tuple(float(x) for x in m[-1])
-    m = re.findall(r"Loop time of ([\d.]+) on (\d+) procs for (\d+) steps", out)
-    r["loop"] = float(m[-1][0])
-    for s in ("Pair", "Comm", "Modify", "Neigh"):
-        mm = re.findall(rf"^{s}\s*\|\s*[\d.e+-]*\s*\|\s*([\d.e+-]+)", out, re.M)
-        r[s] = float(mm[-1]) if mm else float("nan")
-    m = re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", out)
-    r["grid"] = "x".join(m[-1]) if m else "?"
-    return r
+def deck_vars(n: int) -> dict:
+    return dict({"preset": "paper", "runs": str(WORK / f"runs{n}")}, **SAMPLE_VARS[n])
+
+
+def prepare(n: int) -> None:
+    """The paper-preset sample at N = n (decks/prepare.in; nothing to do if it exists)."""
+    v = deck_vars(n)
+    args = ["-in", str(DECKS / "prepare.in"), "-var", "deckdir", str(DECKS), "-nocite",
+            "-log", "none"]
+    for k, x in v.items():
+        args += ["-var", k, str(x)]
+    print(f"preparing (or finding) the N = {n} sample", flush=True)
+    WORK.mkdir(parents=True, exist_ok=True)
+    with open(WORK / f"prepare{n}.out", "w") as out:
+        subprocess.run([str(Path(sys.executable).parent / "lmp")] + args, cwd=WORK, check=True,
+                       stdout=out, stderr=subprocess.STDOUT)
+
+
+def run_case(n: int, case, ea_max: float, decks: Path) -> dict:
+    label, ranks, *_ = case
+    name = f"c{n}_{slug(label)}"
+    v = dict(deck_vars(n), deckdir=str(decks), name=name, overwrite="yes", ea_max=ea_max,
+             nthermo=1, nframes=1, ckpt_every=10 ** 9)
+    res = run_lammps(f"include {decks}/triaxial_drained.in\n", WORK, nprocs=ranks,
+                     name=f"in.{name}", variables=v, timeout=7200)
+    r = max(res.runs, key=lambda x: x["steps"])
+    summ = json.loads((WORK / f"runs{n}" / name / "summary.json").read_text())
+    out = {k: r.get(k, float("nan")) for k in ("loop", "steps", "atoms", "procs", "cpu_pct",
+                                               "Pair", "Comm", "Modify", "Neigh", "Output",
+                                               "Other", "builds")}
+    for key in ("Nlocal", "Nghost"):
+        out[key] = nghost(res.output, key)
+    out["grid"] = grid(res.output)
+    out["end"] = {k: summ[k] for k in ("q", "p", "ev", "contacts_coarse", "contacts_fine")}
+    return out
+
+
+def nghost(text: str, key: str) -> float:
+    import re
+    m = re.findall(rf"^{key}:\s+([\d.e+]+) ave\s+([\d.e+]+) max", text, re.M)
+    return float(m[-1][1]) if m else float("nan")
+
+
+def grid(text: str) -> str:
+    import re
+    m = re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", text)
+    return "x".join(m[-1]) if m else "?"
+
+
+def loadavg() -> str:
+    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
 
 
 def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--steps", type=int, default=600)
-    ap.add_argument("--repeats", type=int, default=2)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", type=int, nargs="+", default=[5100, 20000])
+    ap.add_argument("--steps", type=int, default=3000, help="about this many steps per run")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--cases", type=int, nargs="+", help="only these cases (indices into CASES)")
     args = ap.parse_args(argv)
-    rows = {c[0]: [] for c in CASES}
-    f1 = forces(1, "* * *", "", "")
-    fdev = {}
-    for label, n, grid, comm, bal in CASES:
-        f = forces(n, grid, comm, bal)
-        fdev[label] = float(np.abs(f - f1).max() / np.abs(f1).max())
-    for k in range(args.repeats):
-        for label, n, grid, comm, bal in CASES:
-            res = run_lammps(script(grid, comm, bal, args.steps), WORK / "comm", nprocs=n,
-                             name="in.comm")
-            rows[label].append(parse(res.output))
-            print(label, rows[label][-1], flush=True)
-    base = min(r["loop"] for r in rows["1 rank"])
-    import datetime as _dt
-    load = Path("/proc/loadavg").read_text().split()[:3]
+    cases = [CASES[k] for k in (args.cases or range(len(CASES)))]
+    assert cases[0][1] == 1, "case 0 (1 rank) is the baseline"
+    for n in args.sizes:
+        prepare(n)
+    decks = {c[0]: patched_decks(c[0], c[2], c[3], c[4]) for c in cases}
+    # dt = 0.4 r_min sqrt(8 rho / 3E) = 3.536e-6 s, rate = I / (d50 sqrt(rho/p0)) = 0.048 /s
+    ea_max = args.steps * 3.536e-6 * 0.0481
+    t0, load0 = _dt.datetime.utcnow(), loadavg()
+    rows = {(n, c[0]): [] for n in args.sizes for c in cases}
+    for rep in range(args.repeats):
+        for n in args.sizes:
+            order = list(cases)
+            random.Random(11 + rep).shuffle(order)
+            for c in order:
+                r = run_case(n, c, ea_max, decks[c[0]])
+                rows[(n, c[0])].append(r)
+                print(f"[{rep}] N={n} {c[0]}: loop {r['loop']:.2f} s, Pair {r['Pair']:.2f} "
+                      f"Comm {r['Comm']:.2f} Modify {r['Modify']:.2f} (load {loadavg()})",
+                      flush=True)
+    t1, load1 = _dt.datetime.utcnow(), loadavg()
+    WORK.mkdir(parents=True, exist_ok=True)
+    raw = WORK / f"comm_{t0:%Y%m%d_%H%M%S}.json"
+    raw.write_text(json.dumps({"t": [t0.isoformat(), t1.isoformat()], "load": [load0, load1],
+                               "rows": [[n, lab, rs] for (n, lab), rs in rows.items()]}, indent=1))
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                            capture_output=True, text=True).stdout.strip()
     L = ["## Two ranks at paper size\n",
-         f"Written by `bench/comm_study.py --steps {args.steps} --repeats {args.repeats}` on "
-         f"{_dt.datetime.utcnow():%Y-%m-%d %H:%M} UTC (load average {' '.join(load)}): the "
-         "paper-size sample of the time-step study (N = 5100, mixture, walls), Δt at dtfactor "
-         "0.4, `nve/sphere` + local damping. Loop time: min over the repeats (s); speedup = "
-         "1-rank min / this min; Nlocal, Nghost: max over the ranks (deterministic); ΔF: "
-         "largest force difference against the 1-rank run after `run 0`, over the largest "
-         "force.\n",
-         "| case | grid | Nlocal max | Nghost max | Nghost / Nlocal | max \\|ΔF\\| / max \\|F\\| | loop (s) | speedup | Pair | Comm | Modify |",
-         "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for label, *_ in CASES:
-        rs = rows[label]
-        best = min(rs, key=lambda r: r["loop"])
-        nl, ng = best["Nlocal"][1], best["Nghost"][1]
-        L.append(f"| {label} | {best['grid']} | {nl:.0f} | {ng:.0f} | {ng / nl:.2f} | "
-                 f"{fdev[label]:.2g} | "
-                 f"{best['loop']:.2f} | {base / best['loop']:.2f} | {best['Pair']:.2f} | "
-                 f"{best['Comm']:.2f} | {best['Modify']:.2f} |")
+         f"Written by `bench/comm_study.py --sizes {' '.join(map(str, args.sizes))} --steps "
+         f"{args.steps} --repeats {args.repeats}` on {t0:%Y-%m-%d %H:%M}–{t1:%H:%M} UTC, commit "
+         f"{commit}, load average {load0} before, {load1} after. The drained deck "
+         "(`decks/triaxial_drained.in -var preset paper`: mixture, walls, I = 1e-4, dtfactor 0.4) "
+         f"for {args.steps} steps on the paper-preset sample of N spheres, each case a copy of "
+         "decks/ with one setting changed. Loop time: median over the repeats (s); speedup: "
+         "the 1-rank loop time of the same repeat over this one (median); %CPU: LAMMPS' CPU "
+         "use of the run (below 100 % per rank: the rank waited for a core); sections: median "
+         "seconds (average over the ranks); Nghost: max over the ranks; end state: largest "
+         "relative difference of q, p, ε_v of summary.json against the 1-rank run, and the "
+         "change of the coarse + fine contact counts.\n"]
+    for n in args.sizes:
+        base = rows[(n, cases[0][0])]
+        L += [f"**N = {n}**\n",
+              "| case | grid | loop (s) | speedup | %CPU | Pair | Comm | Modify | Neigh | "
+              "Nghost max | end state: max rel. Δ(q, p, ε_v) | Δ contacts |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for c in cases:
+            rs = rows[(n, c[0])]
+            sp = statistics.median(b["loop"] / r["loop"] for b, r in zip(base, rs))
+            med = {k: statistics.median(r[k] for r in rs)
+                   for k in ("loop", "cpu_pct", "Pair", "Comm", "Modify", "Neigh")}
+            e0, e = base[0]["end"], rs[0]["end"]
+            dq = max(abs(e[k] - e0[k]) / max(abs(e0[k]), 1e-300) for k in ("q", "p", "ev"))
+            dc = (e["contacts_coarse"] + e["contacts_fine"]
+                  - e0["contacts_coarse"] - e0["contacts_fine"])
+            L.append(f"| {c[0]} | {rs[0]['grid']} | {med['loop']:.2f} | {sp:.2f} | "
+                     f"{med['cpu_pct']:.0f} | {med['Pair']:.2f} | {med['Comm']:.2f} | "
+                     f"{med['Modify']:.2f} | {med['Neigh']:.2f} | {rs[0]['Nghost']:.0f} | "
+                     f"{dq:.1e} | {dc:+.0f} |")
+        L.append("")
     note = HERE / "comm_notes.md"
     if note.exists():
-        L.append("\n" + note.read_text().rstrip())
+        L.append(note.read_text().rstrip())
     text = "\n".join(L) + "\n"
     (HERE / "comm.md").write_text(text)
     print(text)

@@ -7,9 +7,13 @@ physics and against gran/hooke/history, on the same packings; writes bench/RESUL
                                                    # cached in bench/_packings/ (the first run
                                                    # builds them: ~45 min more, mostly N = 80 000)
     .venv/bin/python bench/run_bench.py --quick    # N = 5100 only, 3 repeats, 1-2 ranks, ~3 min
+    .venv/bin/python bench/run_bench.py --decks [--decks-paper] [--campaign-logs DIR]
+        # only the decks' time to solution (bench/decks.md, bench/deck_times.py): the quick
+        # decks on 1 and 2 ranks (also part of the full run unless --no-decks); the paper-size
+        # ones with --decks-paper (hours); a campaign's logs read with --campaign-logs
     .venv/bin/python bench/run_bench.py --includes-only
         # only refresh, in the existing bench/RESULTS.md, the sections other scripts write:
-        # bench/timestep.md (bench/timestep_study.py), bench/oversubscription.md,
+        # bench/decks.md (--decks), bench/timestep.md (bench/timestep_study.py), bench/oversubscription.md,
         # bench/comm.md (bench/comm_study.py)
     .venv/bin/python bench/run_bench.py --ab v0=DIR v1=DIR [--sizes 5100]
         # the tropdem models with two or more builds of the plugin (directories that hold a
@@ -500,11 +504,6 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
           f" | {'–' if slope != slope else f'{slope:.0f}'} |")
     w("")
 
-    decks = HERE / "decks.md"
-    if decks.exists():
-        # the decks' time to solution, measured by hand (run_bench.py does not run the decks)
-        w(decks.read_text().rstrip() + "\n")
-
     for extra in getattr(args, "also", None) or []:
         d2, c2, _ = load_raw(extra)
         s2 = sorted({c.natoms for c in c2 if c.group == "main"})
@@ -524,7 +523,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
 
 # sections written by other scripts (bench/timestep_study.py) or by hand, kept between markers
 # so that `--includes-only` can refresh them in an existing RESULTS.md without a bench run
-INCLUDES = ("timestep.md", "oversubscription.md", "comm.md")
+INCLUDES = ("decks.md", "timestep.md", "oversubscription.md", "comm.md")
 
 
 def included_block(name: str) -> str:
@@ -610,7 +609,32 @@ def main(argv=None) -> None:
     ap.add_argument("--includes-only", action="store_true",
                     help="only refresh the included sections (bench/timestep.md, "
                          "bench/oversubscription.md) in the existing report")
+    ap.add_argument("--decks", action="store_true",
+                    help="only the decks' time to solution (bench/decks.md): the quick preset's "
+                         "decks on 1 and 2 ranks (~2 min); then refresh the included sections")
+    ap.add_argument("--decks-paper", action="store_true",
+                    help="with --decks: the paper-size decks too (prepare with and without "
+                         "target_e, drained at I = 1e-3 and 1e-4, one cyclic cycle) on 1 and 2 "
+                         "ranks: many hours")
+    ap.add_argument("--no-decks", action="store_true", help="full run without the deck times")
+    ap.add_argument("--campaign-logs", type=Path, metavar="DIR",
+                    help="with --decks: also tabulate the LAMMPS screen outputs DIR/*.out of a "
+                         "paper-size campaign (read only)")
+    ap.add_argument("--campaign-note", default="", help="text after the campaign table's title")
+    ap.add_argument("--campaign-only", action="store_true",
+                    help="with --decks --campaign-logs: run nothing, keep the measured table "
+                         "of bench/decks.md and refresh its campaign part")
+    ap.add_argument("--projection", nargs=3, type=Path, metavar=("DRAINED", "PREP_E", "PREP"),
+                    help="with --decks: project each figure group from these LAMMPS screen "
+                         "outputs (a paper-size drained test, a preparation with target_e, one "
+                         "without)")
     args = ap.parse_args(argv)
+    if args.decks:
+        from deck_times import main_decks
+        main_decks(args, log=log)
+        if args.out.exists():
+            refresh_includes(args.out)
+        return
     if args.includes_only:
         refresh_includes(args.out)
         log(f"refreshed the included sections of {args.out}")
@@ -634,6 +658,10 @@ def main(argv=None) -> None:
     cases, states = build_cases(args)
     log(f"{len(cases)} cases, {sum(c.repeats for c in cases)} runs")
     run_all(cases)
+    if not args.no_decks:
+        from deck_times import main_decks
+        args.decks_paper = args.decks_paper and not args.quick
+        main_decks(args, log=log)
     t_end = _dt.datetime.utcnow()
     load1 = loadavg()
     RAW_DIR.mkdir(parents=True, exist_ok=True)

@@ -10,12 +10,14 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "group.h"
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 #include "utils.h"
 #include "variable.h"
@@ -186,7 +188,14 @@ double FixTropdemCell::evaluate(const Axis &a)
 {
   modify->clearstep_compute();
   const double v = input->variable->compute_equal(a.ivar);
-  modify->addstep_compute(update->ntimestep + 1);
+  // computes the variable used must be current at the next step's evaluation; scheduling them
+  // when it used none (a strain path of time) would make every compute with a time list
+  // (thermo's pressure) tally the virial at every step
+  for (const auto &c : modify->get_compute_list())
+    if (c->invoked_flag) {
+      modify->addstep_compute(update->ntimestep + 1);
+      break;
+    }
   return v;
 }
 
@@ -388,9 +397,24 @@ void FixTropdemCell::wall_forces(bool advance)
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
 
+  // An atom that touched no wall at the last pass has zero rows (output and springs) from it;
+  // if it touches none now either, the pass would write the same zeros: skip it. Every row is
+  // written on a full pass: set-up, a step that built the neighbour lists (atoms arrive from
+  // other ranks, with no output row, and are sorted only then), and after a pass that did not
+  // advance the springs (which leaves them as they were).
+  const bool full = !advance || !advanced_last || neighbor->ago == 0;
+  advanced_last = advance;
+  const double xlo = lo[0], ylo = lo[1], zlo = lo[2], xhi = hi[0], yhi = hi[1], zhi = hi[2];
+
   double local[3 * NWALL] = {0.0};
   for (int i = 0; i < nlocal; i++) {
     double *out_i = peratom[i];
+    if (!full && out_i[PA_NWALL] == 0.0) {
+      const double r = radius[i], *xi = x[i];
+      if (xi[0] - xlo >= r && xhi - xi[0] >= r && xi[1] - ylo >= r && yhi - xi[1] >= r &&
+          xi[2] - zlo >= r && zhi - xi[2] >= r)
+        continue;
+    }
     for (int m = 0; m < NPERATOM; m++) out_i[m] = 0.0;
     if (!(mask[i] & groupbit)) continue;
     const double r = radius[i];

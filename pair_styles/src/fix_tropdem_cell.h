@@ -113,6 +113,7 @@ class FixTropdemCell : public Fix {
   // sample properties (set-up)
   double vsolid, rho, d50;
 
+  bool advanced_last = false;    // the last wall_forces() pass advanced the springs
   double **hist;    // per atom: shear spring force of each wall on the atom
   double **peratom;    // per atom: the NPERATOM output columns of the last force evaluation
 

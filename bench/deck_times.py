@@ -1,0 +1,249 @@
+"""Time to solution of the decks (bench/run_bench.py --decks): the decks themselves, run as a
+user runs them, on 1 and 2 ranks; the paper-size runs of a campaign read from its logs; the
+projection for each figure group of the paper (workflow/config.yaml).
+
+Writes bench/decks.md, which run_bench.py includes in bench/RESULTS.md.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+DECKS = ROOT / "decks"
+WORK = HERE / "_packings" / "decks"
+CONFIG = ROOT / "workflow" / "config.yaml"
+
+from lmp import run_lammps  # noqa: E402
+
+# (label, deck, variables); the lab decks use the sample the first entry prepares
+QUICK = [
+    ("prepare", "prepare.in", {"overwrite": "yes"}),
+    ("triaxial_drained", "triaxial_drained.in", {}),
+    ("triaxial_undrained", "triaxial_undrained.in", {}),
+    ("cyclic", "cyclic.in", {}),
+    ("oedometer", "oedometer.in", {}),
+]
+PAPER = [
+    ("prepare", "prepare.in", {"overwrite": "yes"}),
+    ("prepare, target_e 0.71", "prepare.in", {"overwrite": "yes", "target_e": 0.71}),
+    ("drained to 20 %, I = 1e-3", "triaxial_drained.in", {"inertial": 1e-3}),
+    ("drained to 20 %, I = 1e-4", "triaxial_drained.in", {}),
+    ("cyclic, 1 cycle at 0.2 %", "cyclic.in", {"cycles": 1, "amplitude": 0.002}),
+]
+
+# paper preset (decks/common/defaults.in, preset_paper.in): dt = dtfactor r_min sqrt(8 rho/3E)
+RHO, EMAX, RMIN, D50 = 2710.0, 370e6, 2e-3, 0.01264     # d50 of the loguniform 4-40 mm grading
+DT_LAB = 0.4 * RMIN * math.sqrt(8 * RHO / (3 * EMAX))
+
+
+def loadavg() -> str:
+    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+
+
+def commit() -> str:
+    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                          text=True).stdout.strip()
+
+
+def run_deck(preset: str, ranks: int, label: str, deck: str, extra: dict) -> dict:
+    runs = WORK / f"{preset}_np{ranks}"
+    name = re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_")
+    v = dict({"deckdir": str(DECKS), "preset": preset, "runs": str(runs)}, **extra)
+    if deck != "prepare.in":
+        v.update(name=name, overwrite="yes")
+    res = run_lammps(f"include {DECKS}/{deck}\n", runs, nprocs=ranks, name=f"in.{name}",
+                     variables=v, timeout=6 * 3600)
+    steps = sum(r["steps"] for r in res.runs)
+    loop = sum(r["loop"] for r in res.runs)
+    atoms = max((r["atoms"] for r in res.runs), default=0)
+    return {"label": label, "ranks": ranks, "steps": steps, "loop": loop, "wall": res.wall,
+            "atoms": atoms, "us_atom_step": loop * ranks / max(steps * atoms, 1) * 1e6}
+
+
+def measure(presets: list[str], ranks=(1, 2), log=print) -> list[dict]:
+    """Every deck of each preset on each rank count (prepare first: the lab decks use it)."""
+    out = []
+    for preset in presets:
+        for n in ranks:
+            for label, deck, extra in (QUICK if preset == "quick" else PAPER):
+                r = run_deck(preset, n, label, deck, extra)
+                r["preset"] = preset
+                out.append(r)
+                log(f"deck {preset} {label} on {n} rank(s): {r['steps']} steps, loop "
+                    f"{r['loop']:.1f} s, wall {r['wall']:.1f} s (load {loadavg()})")
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# a campaign's LAMMPS screen output (read only)
+
+def campaign_log(path: Path) -> dict:
+    text = path.read_text(errors="replace")
+    loops = re.findall(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms",
+                       text)
+    m = re.search(r"Total wall time: (\d+):(\d+):(\d+)", text)
+    wall = int(m.group(1)) * 3600 + int(m.group(2)) * 60 + int(m.group(3)) if m else None
+    # a run in progress: the last thermo row's step (first column) beyond the last finished run
+    return {"name": path.stem, "runs": len(loops), "loop": sum(float(x[0]) for x in loops),
+            "steps": sum(int(x[2]) for x in loops), "procs": int(loops[-1][1]) if loops else 0,
+            "atoms": int(loops[-1][3]) if loops else 0, "wall": wall,
+            "mtime": _dt.datetime.utcfromtimestamp(path.stat().st_mtime),
+            "finished": wall is not None}
+
+
+def campaign(logdir: Path) -> list[dict]:
+    return [campaign_log(p) for p in sorted(Path(logdir).glob("*.out"))]
+
+
+# ------------------------------------------------------------------------------------------
+# projection per figure group
+
+def lab_steps(deck: str, v: dict, inertial: float) -> int:
+    """Steps of a lab run at the strain rate of p0 (decks' formulas; the undrained and cyclic
+    walls decks slow down as p' falls, so theirs are lower bounds)."""
+    p0 = float(v.get("p0", 100e3))
+    rate = inertial / (D50 * math.sqrt(RHO / p0))
+    if deck == "triaxial_drained":
+        ea, d = float(v.get("ea_max", 0.2)), float(v.get("loop_depth", 0.005))
+        loops = sum(float(v.get(k, x)) < ea for k, x in (("loop1", .05), ("loop2", .1), ("loop3", .15)))
+        path = ea + 2 * d * loops
+    elif deck == "triaxial_undrained":
+        path = float(v.get("ea_max", 0.2))
+    elif deck == "cyclic":
+        path = 4 * float(v.get("amplitude", 0.002)) * int(v.get("cycles", 50))
+    else:    # oedometer: 2.2 ramp times
+        path = 2.2 * float(v.get("oedo_strain", 0.08))
+    return math.ceil(path / (rate * DT_LAB))
+
+
+def run_vars(cfg: dict, run: str) -> dict:
+    """A run's deck variables at the paper preset: its sample's, then its own."""
+    def paper(d):
+        return {k: (x.get("paper") if isinstance(x, dict) else x) for k, x in d.items()}
+    r = cfg["runs"][run]
+    v = paper(cfg["samples"][r["sample"]])
+    v.update(paper(r.get("vars", {})))
+    return {k: x for k, x in v.items() if x is not None}
+
+
+def projection(step_s: float, prep_s: float, prep_e_s: float) -> list[str]:
+    """Markdown rows: each figure group's runs, steps and time at the fast (I = 1e-3) and paper
+    (I = 1e-4) levels, from a cost per lab step and the preparation times measured."""
+    import yaml
+    cfg = yaml.safe_load(CONFIG.read_text())
+    rows = []
+    tot = {"fast": 0.0, "paper": 0.0}
+
+    def prep_time(samples):
+        t = 0.0
+        for s in samples:
+            te = cfg["samples"][s].get("target_e", {})
+            t += prep_e_s if (te.get("paper") if isinstance(te, dict) else te) else prep_s
+        return t
+
+    every = set()
+    for key, g in cfg["groups"].items():
+        samples = set(g.get("samples", [])) | {cfg["runs"][r]["sample"] for r in g["runs"]}
+        every |= samples
+        prep = prep_time(samples)
+        steps = {}
+        for lev, inertial in (("fast", 1e-3), ("paper", 1e-4)):
+            steps[lev] = sum(lab_steps(cfg["runs"][r]["deck"], run_vars(cfg, r), inertial)
+                             for r in g["runs"])
+        t = {lev: (prep + steps[lev] * step_s) / 3600 for lev in steps}
+        for lev in t:
+            tot[lev] += steps[lev] * step_s / 3600
+        rows.append(f"| {g['title']} | {len(samples)} | {len(g['runs'])} | {steps['fast']:.3g} | "
+                    f"{t['fast']:.1f} | {steps['paper']:.3g} | {t['paper']:.1f} |")
+    p_all = prep_time(every) / 3600
+    rows.append(f"| **all groups** (each sample prepared once) | {len(every)} | "
+                f"{sum(len(g['runs']) for g in cfg['groups'].values())} | | "
+                f"{tot['fast'] + p_all:.1f} | | {tot['paper'] + p_all:.1f} |")
+    return rows
+
+
+# ------------------------------------------------------------------------------------------
+
+def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime, load0: str,
+          load1: str, logdir: Path | None, campaign_note: str = "", proj=None) -> None:
+    L = ["## Time to solution of the decks\n"]
+    if measured:
+        L.append(f"Measured by `bench/run_bench.py --decks` on {when:%Y-%m-%d %H:%M} UTC, commit "
+                 f"{commit()}, load average {load0} before, {load1} after: each deck run as a "
+                 "user runs it (`.venv/bin/lmp -in decks/<deck>.in -var preset P`, the lab decks "
+                 "on the sample `prepare` made), on 1 and 2 ranks. Loop time: LAMMPS' loop "
+                 "times of all the deck's runs added; wall: the whole process; µs per atom-step: "
+                 "loop time × ranks / (steps × spheres).\n")
+        L += ["| preset | deck | ranks | steps | loop (s) | wall (s) | µs per atom-step | "
+              "2 ranks: speedup (wall) |", "|---|---|---|---|---|---|---|---|"]
+        for r in measured:
+            one = next((x for x in measured if x["preset"] == r["preset"] and x["label"] == r["label"]
+                        and x["ranks"] == 1), None)
+            sp = f"{one['wall'] / r['wall']:.2f}" if r["ranks"] == 2 and one else "–"
+            L.append(f"| {r['preset']} | {r['label']} | {r['ranks']} | {r['steps']} | "
+                     f"{r['loop']:.1f} | {r['wall']:.1f} | {r['us_atom_step']:.3f} | {sp} |")
+        L.append("")
+    if logs:
+        L.append(f"**Paper size, measured in a campaign** (its LAMMPS screen output, "
+                 f"`{logdir}/*.out`, read on {when:%Y-%m-%d %H:%M} UTC; load average then "
+                 f"{load1}){campaign_note}\n")
+        L += ["| log | finished | runs | steps | loop time (s) | wall (s) | ms per step | last written (UTC) |",
+              "|---|---|---|---|---|---|---|---|"]
+        for c in logs:
+            wall = f"{c['wall']}" if c["wall"] is not None else "–"
+            ms = c["loop"] / c["steps"] * 1e3 if c["steps"] else float("nan")
+            L.append(f"| {c['name']} | {'yes' if c['finished'] else 'no (running)'} | {c['runs']} | "
+                     f"{c['steps']} | {c['loop']:.0f} | {wall} | {ms:.2f} | {c['mtime']:%H:%M} |")
+        L.append("")
+    if proj:
+        dr, pe, pp = (campaign_log(Path(x)) for x in proj)
+        step_s = dr["loop"] / dr["steps"]
+        L.append(f"**Projection for each figure group** (workflow/config.yaml; 1 rank, one job "
+                 f"after the other): steps from the strain paths at the strain rate of p0 "
+                 f"(dt = {DT_LAB:.4g} s, d50 = {D50 * 1e3:.2f} mm; the undrained and cyclic "
+                 f"wall decks slow down as p' falls, so theirs are lower bounds) × "
+                 f"{step_s * 1e3:.2f} ms per step (`{dr['name']}`, {dr['steps']} steps), plus "
+                 f"{pe['loop'] / 60:.1f} min per sample prepared with target_e (`{pe['name']}`) "
+                 f"or {pp['loop'] / 60:.1f} min without (`{pp['name']}`), loop times. Two jobs "
+                 "on 2 cores take about half the total, if the machine is otherwise idle.\n")
+        L += ["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
+              "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
+        L += projection(step_s, pp["loop"], pe["loop"])
+        L.append("")
+    text = "\n".join(L) + "\n"
+    path.write_text(text)
+
+
+def main_decks(args, log=print) -> None:
+    """run_bench.py --decks [--decks-paper] [--campaign-logs DIR]"""
+    when, load0 = _dt.datetime.utcnow(), loadavg()
+    presets = ["quick"] + (["paper"] if args.decks_paper else [])
+    measured = measure(presets, log=log) if not args.campaign_only else []
+    logs = campaign(args.campaign_logs) if args.campaign_logs else []
+    out = HERE / "decks.md"
+    if args.campaign_only and out.exists():
+        # keep the measured table of the last run, refresh only the campaign part
+        old = out.read_text()
+        cut = old.find("**Paper size, measured in a campaign**")
+        keep = old[:cut] if cut >= 0 else old
+        write([], logs, out, when, load0, loadavg(), args.campaign_logs,
+              args.campaign_note or "", args.projection)
+        new = out.read_text().replace("## Time to solution of the decks\n\n", "", 1)
+        out.write_text(keep.rstrip() + "\n\n" + new)
+    else:
+        write(measured, logs, out, when, load0, loadavg(), args.campaign_logs,
+              args.campaign_note or "", args.projection)
+    notes = HERE / "decks_notes.md"
+    if notes.exists():
+        out.write_text(out.read_text().rstrip() + "\n\n" + notes.read_text())
+    log(f"written {out}")
+
+
+if __name__ == "__main__":
+    sys.exit("run it through bench/run_bench.py --decks")
