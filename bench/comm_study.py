@@ -3,6 +3,8 @@
 grid, newton and load balance, measured in the deck itself.
 
     .venv/bin/python bench/comm_study.py [--sizes 5100 20000] [--steps 3000] [--repeats 3]
+        [--cases 0 1 3]     # only these cases (indices into CASES; 0, the 1-rank run, first)
+    .venv/bin/python bench/comm_study.py --report   # bench/comm.md from the raw files
 
 Each case runs `decks/triaxial_drained.in -var preset paper` (mixture, walls, I = 1e-4) on the
 same prepared sample for about --steps steps (a short `ea_max`; one thermo row and one frame, as
@@ -22,6 +24,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import json
+import os
 import random
 import shutil
 import statistics
@@ -52,7 +55,11 @@ CASES = [
     ("2 ranks, processors 1 1 2", 2, "processors 1 1 2", BASE_COMM, ""),
     ("2 ranks, balance shift", 2, "", BASE_COMM, "balance 1.0 shift xyz 20 1.01"),
     ("2 ranks, newton off + balance", 2, "newton off", BASE_COMM, "balance 1.0 shift xyz 20 1.01"),
+    # MPICH: a rank that polled once without progress sleeps (bench/oversubscription.md)
+    ("2 ranks, MPICH throttle", 2, "", BASE_COMM, ""),
 ]
+ENV = {"2 ranks, MPICH throttle": {"MPIR_CVAR_CH4_PROGRESS_THROTTLE": "1",
+                                   "MPIR_CVAR_CH4_PROGRESS_THROTTLE_NO_PROGRESS_COUNT": "1"}}
 
 
 def slug(label: str) -> str:
@@ -101,8 +108,17 @@ def run_case(n: int, case, ea_max: float, decks: Path) -> dict:
     name = f"c{n}_{slug(label)}"
     v = dict(deck_vars(n), deckdir=str(decks), name=name, overwrite="yes", ea_max=ea_max,
              nthermo=1, nframes=1, ckpt_every=10 ** 9)
-    res = run_lammps(f"include {decks}/triaxial_drained.in\n", WORK, nprocs=ranks,
-                     name=f"in.{name}", variables=v, timeout=7200)
+    saved = {k: os.environ.get(k) for k in ENV.get(label, {})}
+    os.environ.update(ENV.get(label, {}))
+    try:
+        res = run_lammps(f"include {decks}/triaxial_drained.in\n", WORK, nprocs=ranks,
+                         name=f"in.{name}", variables=v, timeout=7200)
+    finally:
+        for k, x in saved.items():
+            if x is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = x
     r = max(res.runs, key=lambda x: x["steps"])
     summ = json.loads((WORK / f"runs{n}" / name / "summary.json").read_text())
     out = {k: r.get(k, float("nan")) for k in ("loop", "steps", "atoms", "procs", "cpu_pct",
@@ -138,7 +154,12 @@ def main(argv=None) -> None:
     ap.add_argument("--steps", type=int, default=3000, help="about this many steps per run")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--cases", type=int, nargs="+", help="only these cases (indices into CASES)")
+    ap.add_argument("--report", action="store_true",
+                    help="only write bench/comm.md from the raw files of earlier runs")
     args = ap.parse_args(argv)
+    if args.report:
+        report()
+        return
     cases = [CASES[k] for k in (args.cases or range(len(CASES)))]
     assert cases[0][1] == 1, "case 0 (1 rank) is the baseline"
     for n in args.sizes:
@@ -163,39 +184,58 @@ def main(argv=None) -> None:
     raw = WORK / f"comm_{t0:%Y%m%d_%H%M%S}.json"
     raw.write_text(json.dumps({"t": [t0.isoformat(), t1.isoformat()], "load": [load0, load1],
                                "rows": [[n, lab, rs] for (n, lab), rs in rows.items()]}, indent=1))
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
-                            capture_output=True, text=True).stdout.strip()
+    raw_d = json.loads(raw.read_text())
+    raw_d.update(commit=subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                                       capture_output=True, text=True).stdout.strip(),
+                 steps=args.steps, repeats=args.repeats, sizes=args.sizes,
+                 cases=[c[0] for c in cases])
+    raw.write_text(json.dumps(raw_d, indent=1))
+    report()
+
+
+def report() -> None:
+    """bench/comm.md: a table for each size of each study run (raw files in bench/_packings/comm/)."""
+    studies = []
+    for f in sorted(WORK.glob("comm_*.json")):
+        d = json.loads(f.read_text())
+        if "commit" in d:
+            studies += [(n, d) for n in d["sizes"]]
     L = ["## Two ranks at paper size\n",
-         f"Written by `bench/comm_study.py --sizes {' '.join(map(str, args.sizes))} --steps "
-         f"{args.steps} --repeats {args.repeats}` on {t0:%Y-%m-%d %H:%M}–{t1:%H:%M} UTC, commit "
-         f"{commit}, load average {load0} before, {load1} after. The drained deck "
-         "(`decks/triaxial_drained.in -var preset paper`: mixture, walls, I = 1e-4, dtfactor 0.4) "
-         f"for {args.steps} steps on the paper-preset sample of N spheres, each case a copy of "
-         "decks/ with one setting changed. Loop time: median over the repeats (s); speedup: "
-         "the 1-rank loop time of the same repeat over this one (median); %CPU: LAMMPS' CPU "
-         "use of the run (below 100 % per rank: the rank waited for a core); sections: median "
-         "seconds (average over the ranks); Nghost: max over the ranks; end state: largest "
-         "relative difference of q, p, ε_v of summary.json against the 1-rank run, and the "
-         "change of the coarse + fine contact counts.\n"]
-    for n in args.sizes:
-        base = rows[(n, cases[0][0])]
-        L += [f"**N = {n}**\n",
+         "Written by `bench/comm_study.py` (below: its options, date, commit and load average "
+         "for each size). The drained deck (`decks/triaxial_drained.in -var preset paper`: "
+         "mixture, walls, I = 1e-4, dtfactor 0.4) for the given number of steps on the "
+         "paper-preset sample of N spheres, each case a copy of decks/ with one setting "
+         "changed, interleaved repeats. Loop time: median over the repeats (s); speedup: the "
+         "1-rank loop time of the same repeat over this one (median); %CPU: LAMMPS' CPU use of "
+         "the run (per rank; below 100 %: the rank waited for a core); sections: median "
+         "seconds (average over the ranks); Nghost: max over the ranks; end: the deck's end "
+         "state (summary.json) against the 1-rank run of the first repeat: relative "
+         "differences of q and p, difference of ε_v, change of the coarse + fine contact "
+         "counts.\n"]
+    for n, d in sorted(studies, key=lambda x: (x[0], x[1]["t"][0])):
+        rows = {(m, lab): rs for m, lab, rs in d["rows"]}
+        cases = d["cases"]
+        base = rows[(n, cases[0])]
+        L += [f"**N = {n}** (`--steps {d['steps']} --repeats {d['repeats']}`, "
+              f"{d['t'][0][:16].replace('T', ' ')}–{d['t'][1][11:16]} UTC, commit {d['commit']}, "
+              f"load average {d['load'][0]} before, {d['load'][1]} after)\n",
               "| case | grid | loop (s) | speedup | %CPU | Pair | Comm | Modify | Neigh | "
-              "Nghost max | end state: max rel. Δ(q, p, ε_v) | Δ contacts |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-        for c in cases:
-            rs = rows[(n, c[0])]
+              "Nghost max | end: rel. Δq | end: rel. Δp | end: Δε_v | end: Δ contacts |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for lab in cases:
+            rs = rows[(n, lab)]
             sp = statistics.median(b["loop"] / r["loop"] for b, r in zip(base, rs))
             med = {k: statistics.median(r[k] for r in rs)
                    for k in ("loop", "cpu_pct", "Pair", "Comm", "Modify", "Neigh")}
             e0, e = base[0]["end"], rs[0]["end"]
-            dq = max(abs(e[k] - e0[k]) / max(abs(e0[k]), 1e-300) for k in ("q", "p", "ev"))
+            dq, dp = (abs(e[k] - e0[k]) / abs(e0[k]) for k in ("q", "p"))
+            dv = e["ev"] - e0["ev"]
             dc = (e["contacts_coarse"] + e["contacts_fine"]
                   - e0["contacts_coarse"] - e0["contacts_fine"])
-            L.append(f"| {c[0]} | {rs[0]['grid']} | {med['loop']:.2f} | {sp:.2f} | "
+            L.append(f"| {lab} | {rs[0]['grid']} | {med['loop']:.2f} | {sp:.2f} | "
                      f"{med['cpu_pct']:.0f} | {med['Pair']:.2f} | {med['Comm']:.2f} | "
                      f"{med['Modify']:.2f} | {med['Neigh']:.2f} | {rs[0]['Nghost']:.0f} | "
-                     f"{dq:.1e} | {dc:+.0f} |")
+                     f"{dq:.1e} | {dp:.1e} | {dv:+.1e} | {dc:+.0f} |")
         L.append("")
     note = HERE / "comm_notes.md"
     if note.exists():

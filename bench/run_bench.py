@@ -523,7 +523,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
 
 # sections written by other scripts (bench/timestep_study.py) or by hand, kept between markers
 # so that `--includes-only` can refresh them in an existing RESULTS.md without a bench run
-INCLUDES = ("decks.md", "timestep.md", "oversubscription.md", "comm.md")
+INCLUDES = ("decks.md", "targets_tts.md", "timestep.md", "oversubscription.md", "comm.md")
 
 
 def included_block(name: str) -> str:
