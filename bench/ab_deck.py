@@ -9,7 +9,8 @@ DIR holds a tropdemplugin.so; RUNS is the decks' ${runs} folder holding the prep
 sample (e.g. the one bench/comm_study.py prepares). Each run is `decks/triaxial_drained.in
 -var preset paper -var ea_max EA` (one thermo row and one frame at the end, as in
 bench/comm_study.py). Prints a markdown table; identical = thermo.txt, summary.json and the
-last particle and contact dumps of the run equal to those of the first build, byte for byte.
+last particle and contact dumps of the run equal to those of the first build, byte for byte;
+CPU time = loop time x LAMMPS' %CPU (the steadier measure on a shared machine).
 """
 from __future__ import annotations
 
@@ -75,19 +76,24 @@ def main(argv=None) -> None:
             r = max(res.runs, key=lambda x: x["steps"])
             rows[lab].append(r)
             outs[lab] = outputs(args.runs / name)
-            print(f"[{rep}] {lab}: loop {r['loop']:.2f} s Pair {r['Pair']:.2f} Modify "
-                  f"{r['Modify']:.2f}", flush=True)
+            print(f"[{rep}] {lab}: loop {r['loop']:.2f} s ({r['cpu_pct']:.0f} % CPU) Pair "
+                  f"{r['Pair']:.2f} Modify {r['Modify']:.2f}", flush=True)
     first = builds[0][0]
-    print(f"\n| build | steps | loop (s) | loop / {first} (per repeat, median) | Pair | Modify | "
-          "Neigh | Comm | Output | identical outputs |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print(f"\n| build | steps | loop (s) | loop / {first} (per repeat, median) | CPU time (s) | "
+          f"CPU time / {first} (per repeat, median) | Pair | Modify | Neigh | Comm | Output | "
+          "identical outputs |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for lab, _ in builds:
         rs = rows[lab]
         ratio = statistics.median(r["loop"] / b["loop"] for r, b in zip(rs, rows[first]))
+        cpu = [r["loop"] * r["cpu_pct"] / 100.0 for r in rs]
+        cpu0 = [r["loop"] * r["cpu_pct"] / 100.0 for r in rows[first]]
+        cratio = statistics.median(a / b for a, b in zip(cpu, cpu0))
         same = all(outs[lab][k] == outs[first][k] for k in outs[first])
         med = {k: statistics.median(r[k] for r in rs)
                for k in ("loop", "Pair", "Modify", "Neigh", "Comm", "Output")}
-        print(f"| {lab} | {rs[0]['steps']} | {med['loop']:.2f} | {ratio:.3f} | {med['Pair']:.2f} | "
+        print(f"| {lab} | {rs[0]['steps']} | {med['loop']:.2f} | {ratio:.3f} | "
+              f"{statistics.median(cpu):.2f} | {cratio:.3f} | {med['Pair']:.2f} | "
               f"{med['Modify']:.2f} | {med['Neigh']:.2f} | {med['Comm']:.2f} | "
               f"{med['Output']:.2f} | {'yes' if same else 'NO: ' + ', '.join(k for k in outs[first] if outs[lab][k] != outs[first][k])} |")
 

@@ -89,8 +89,15 @@ def campaign_log(path: Path) -> dict:
                        text)
     m = re.search(r"Total wall time: (\d+):(\d+):(\d+)", text)
     wall = int(m.group(1)) * 3600 + int(m.group(2)) * 60 + int(m.group(3)) if m else None
-    # a run in progress: the last thermo row's step (first column) beyond the last finished run
+    # CPU time: each run's loop time x its '% CPU use'
+    cpu = sum(float(a) * float(b) / 100.0 for a, b in re.findall(
+        r"Loop time of ([\d.eE+-]+) on .*?\n\s*\n?([\d.]+)% CPU use", text))
+    # a lab run in progress: its planned steps and the step of its last thermo row
+    m = re.search(r": (\d+) steps from step (\d+)", text)
+    planned = int(m.group(1)) if m else None
+    rows = re.findall(r"^\s+(\d+)\s+[\d.eE+-]+\s", text, re.M)
     return {"name": path.stem, "runs": len(loops), "loop": sum(float(x[0]) for x in loops),
+            "cpu": cpu, "planned": planned, "last_step": int(rows[-1]) if rows else 0,
             "steps": sum(int(x[2]) for x in loops), "procs": int(loops[-1][1]) if loops else 0,
             "atoms": int(loops[-1][3]) if loops else 0, "wall": wall,
             "mtime": _dt.datetime.utcfromtimestamp(path.stat().st_mtime),
@@ -193,13 +200,16 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
         L.append(f"**Paper size, measured in a campaign** (its LAMMPS screen output, "
                  f"`{logdir}/*.out`, read on {when:%Y-%m-%d %H:%M} UTC; load average then "
                  f"{load1}){campaign_note}\n")
-        L += ["| log | finished | runs | steps | loop time (s) | wall (s) | ms per step | last written (UTC) |",
-              "|---|---|---|---|---|---|---|---|"]
+        L += ["| log | finished | runs | steps | loop time (s) | wall (s) | ms per step | "
+              "CPU ms per step | last written (UTC) |", "|---|---|---|---|---|---|---|---|---|"]
         for c in logs:
             wall = f"{c['wall']}" if c["wall"] is not None else "–"
-            ms = c["loop"] / c["steps"] * 1e3 if c["steps"] else float("nan")
-            L.append(f"| {c['name']} | {'yes' if c['finished'] else 'no (running)'} | {c['runs']} | "
-                     f"{c['steps']} | {c['loop']:.0f} | {wall} | {ms:.2f} | {c['mtime']:%H:%M} |")
+            ms = f"{c['loop'] / c['steps'] * 1e3:.2f}" if c["steps"] else "–"
+            cms = f"{c['cpu'] / c['steps'] * 1e3:.2f}" if c["steps"] else "–"
+            state = "yes" if c["finished"] else (
+                f"no: at step {c['last_step']} of {c['planned']}" if c["planned"] else "no")
+            L.append(f"| {c['name']} | {state} | {c['runs']} | {c['steps']} | {c['loop']:.0f} | "
+                     f"{wall} | {ms} | {cms} | {c['mtime']:%H:%M} |")
         L.append("")
     if proj:
         dr, pe, pp = (campaign_log(Path(x)) for x in proj)
@@ -216,6 +226,16 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
               "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
         L += projection(step_s, pp["loop"], pe["loop"])
         L.append("")
+        if dr["cpu"] > 0 and pe["cpu"] > 0:
+            pcpu = pp["cpu"] if pp["cpu"] > 0 else pp["loop"]
+            L.append(f"The same with CPU times (loop time × LAMMPS' %CPU: what a job costs on a "
+                     f"core of its own, {dr['cpu'] / dr['steps'] * 1e3:.2f} ms per step, "
+                     f"{pe['cpu'] / 60:.1f} and {pcpu / 60:.1f} min per sample), i.e. the "
+                     "projection for a machine without other work:\n")
+            L += ["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
+                  "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
+            L += projection(dr["cpu"] / dr["steps"], pcpu, pe["cpu"])
+            L.append("")
     text = "\n".join(L) + "\n"
     path.write_text(text)
 
