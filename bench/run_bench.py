@@ -545,7 +545,7 @@ def refresh_includes(path: Path) -> None:
         block = included_block(name)
         m = re.search(rf"<!-- include bench/{re.escape(name)} -->\n.*?<!-- end bench/{re.escape(name)} -->\n",
                       text, re.S)
-        if m:
+        if m and block:
             text = text[:m.start()] + block + text[m.end():]
         elif block:
             text = text.rstrip("\n") + "\n\n" + block
