@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """tropdem benchmarks: pair granular/tropdem against LAMMPS' pair granular with the same
-physics and against gran/hooke/history, on the same packings; writes bench/RESULTS.md.
+physics and against gran/hooke/history, on the same packings, and the decks' time to solution
+(bench/deck_times.py); writes bench/RESULTS.md.
 
-    .venv/bin/python bench/run_bench.py            # full run (make bench): ~13 min on 2 cores
+    .venv/bin/python bench/run_bench.py            # full run (make bench): ~15 min on 2 cores
+                                                   # (with the quick decks on 1 and 2 ranks)
                                                    # once the packings and settled states are
                                                    # cached in bench/_packings/ (the first run
                                                    # builds them: ~45 min more, mostly N = 80 000)
