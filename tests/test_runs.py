@@ -124,6 +124,8 @@ def test_stale_lock_is_taken_over(tmp_path):
     ("P0", "1e5", "did you mean p0?"),
     ("p0", "abc", "not a number"),
     ("cycles", "many", "not a number"),
+    ("name", "my-run", "only hold letters, digits and '_'"),
+    ("sample", "e0.71", "only hold letters, digits and '_'"),
 ])
 def test_unknown_or_non_numeric_option_is_refused(tmp_path, var, value, words):
     proc = run_deck("cyclic", tmp_path / "runs", check=False, **{var: value})

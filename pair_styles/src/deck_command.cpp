@@ -130,6 +130,17 @@ void DeckCommand::options(int narg, char **arg)
     if (value && is_number(it->second) && !is_number(value))
       error->all(FLERR, "-var {} {}: not a number (the option is numeric, default {})", name,
                  value, it->second);
+    // run and sample names become file names and enter the decks' if-conditions, where
+    // LAMMPS' Boolean parser would read '.', '-', '/' ... as operators
+    if (value && (name == "name" || name == "sample")) {
+      const std::string v = value;
+      const bool ok = !v.empty() && v.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                        "abcdefghijklmnopqrstuvwxyz"
+                                                        "0123456789_") == std::string::npos;
+      if (!ok)
+        error->all(FLERR, "-var {} {}: a {} name may only hold letters, digits and '_'", name,
+                   v, name == "name" ? "run" : "sample");
+    }
   }
   var->set(fmt::format("{} string yes", MARK));
 }
