@@ -96,7 +96,11 @@ def test_concurrent_runs_prepare_the_sample_once(tmp_path):
     out = [p.communicate(timeout=600)[0] for p in (a, b)]
     assert a.returncode == 0 and b.returncode == 0, out
     assert sum(o.count("tropdem_packing:") for o in out) == 1
-    assert sum("waiting for it" in o or "not prepared again" in o for o in out) == 1
+    # when both found the sample missing, the second one waited for the first's lock or found
+    # the sample there once it had the lock; a run started late may find the sample written
+    # already and never start preparing it (timing, e.g. on a quiet machine)
+    if sum("not found: preparing it" in o for o in out) == 2:
+        assert sum("waiting for it" in o or "not prepared again" in o for o in out) == 1
     (sample,) = samples(runs)
     assert summary(runs / "a" / "summary.json")["sample"] == str(sample)
     assert summary(runs / "b" / "summary.json")["sample"] == str(sample)
