@@ -40,11 +40,16 @@ def test_post_processor_columns():
     assert m.group(2).split() == list(contacts.OPTIONAL)
 
 
+def manual_rows(page: str, unit: str = r"\S+") -> tuple[str, list[tuple[int, str, str, str]]]:
+    """A manual page's text and its value table's rows: (position, name, meaning, unit)."""
+    text = (ROOT / "pair_styles/doc" / page).read_text(encoding="utf-8")
+    rows = re.findall(rf"^\| (\d+) \| `(\w+)` \| (.*?) \| ({unit}) \|$", text, re.M)
+    return text, [(int(k), n, mean, u) for k, n, mean, u in rows]
+
+
 def test_pair_manual_table():
-    text = (ROOT / "pair_styles/doc/pair_granular_tropdem.md").read_text(encoding="utf-8")
-    rows = re.findall(r"^\| (\d+) \| `(\w+)` \| (.*?) \| (\S+(?: m)?) \|$", text, re.M)
-    assert [(int(p), n, mean, u) for p, n, mean, u in rows] == [
-        (k + 1, c.name, c.meaning, c.unit) for k, c in enumerate(contact_columns())]
+    text, rows = manual_rows("pair_granular_tropdem.md", r"\S+(?: m)?")
+    assert rows == [(k + 1, c.name, c.meaning, c.unit) for k, c in enumerate(contact_columns())]
     assert f"{len(CONTACT_VALUES)} extra values `p1`…`p{len(CONTACT_VALUES)}`" in text
 
 
@@ -229,8 +234,6 @@ def test_phase_values_in_the_decks():
 
 
 def test_phase_manual_table():
-    text = (ROOT / "pair_styles/doc/compute_contact_phases.md").read_text(encoding="utf-8")
-    rows = re.findall(r"^\| (\d+) \| `(\w+)` \| (.*?) \| (\S+) \|$", text, re.M)
-    assert [(int(k), n, mean, u) for k, n, mean, u in rows] == [
-        (k + 1, v.name, v.meaning, v.unit) for k, v in enumerate(phase_values())]
+    text, rows = manual_rows("compute_contact_phases.md")
+    assert rows == [(k + 1, v.name, v.meaning, v.unit) for k, v in enumerate(phase_values())]
     assert f"A global vector of {len(rows)} values" in text

@@ -134,9 +134,9 @@ void DeckCommand::options(int narg, char **arg)
     // LAMMPS' Boolean parser would read '.', '-', '/' ... as operators
     if (value && (name == "name" || name == "sample")) {
       const std::string v = value;
-      const bool ok = !v.empty() && v.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                        "abcdefghijklmnopqrstuvwxyz"
-                                                        "0123456789_") == std::string::npos;
+      const bool ok = !v.empty() && std::all_of(v.begin(), v.end(), [](unsigned char c) {
+        return std::isalnum(c) || c == '_';
+      });
       if (!ok)
         error->all(FLERR, "-var {} {}: a {} name may only hold letters, digits and '_'", name,
                    v, name == "name" ? "run" : "sample");
