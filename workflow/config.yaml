@@ -46,15 +46,21 @@ samples:
   oedo_e094: {overlaps: {paper: 2000}, target_e: {paper: 0.944}}
   # Fig. 16: drained, e = 0.71, three confining pressures (the paper does not list them; ours)
   mix_e071_p200: {p0: 200e3, overlaps: {paper: 2000}, target_e: {paper: 0.71}}
-  mix_e071_p400: {p0: 400e3, overlaps: {paper: 2000}, target_e: {paper: 0.71}}
+  # at 400 kPa e = 0.71 cannot be made: measured at paper size (fast level, commit bba418d),
+  # mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 give e = 0.694 / 0.688 / 0.686 / 0.682 / 0.695 (the soft
+  # fine contacts, E_f = 30 MPa, close the packing whatever the compaction friction); this
+  # sample is the preset's compaction (mu_comp 0.4, e = 0.694)
+  mix_p400:      {p0: 400e3, overlaps: {paper: 2000}}
   # Figs. 17-18: undrained at 100, 300, 510 kPa; Fig. 17 e = 0.69, Fig. 18 e = 0.82 (Table 1
-  # gives 0.66-0.82; the second void ratio is our choice)
+  # gives 0.66-0.82; the second void ratio is our choice). Compaction at p0 with mu_comp 0.4
+  # gives e = 0.903 at 100 kPa and 0.694 at 400 kPa (measured, paper size), and a larger
+  # mu_comp does not loosen the packing at 400 kPa (mix_p400 above): 0.69 cannot be made at
+  # 510 kPa, nor 0.82 at 300 and 510 kPa. Those samples are the preset's compaction (mu_comp
+  # 0.4) at their p0, and the looser series has no 300 / 510 kPa runs (the same samples).
   und_e069_p100: {p0: 100e3, overlaps: {paper: 2000}, target_e: {paper: 0.69}}
   und_e069_p300: {p0: 300e3, overlaps: {paper: 2000}, target_e: {paper: 0.69}}
-  und_e069_p510: {p0: 510e3, overlaps: {paper: 2000}, target_e: {paper: 0.69}}
+  und_p510:      {p0: 510e3, overlaps: {paper: 2000}}
   und_e082_p100: {p0: 100e3, overlaps: {paper: 2000}, target_e: {paper: 0.82}}
-  und_e082_p300: {p0: 300e3, overlaps: {paper: 2000}, target_e: {paper: 0.82}}
-  und_e082_p510: {p0: 510e3, overlaps: {paper: 2000}, target_e: {paper: 0.82}}
   # Figs. 19-20: cyclic, e = 0.62, 100 kPa
   cyc_e062: {overlaps: {paper: 2000}, target_e: {paper: 0.62}}
 
@@ -82,14 +88,12 @@ runs:
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
   drained_p200: {sample: mix_e071_p200, deck: triaxial_drained, label: "200 kPa",
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
-  drained_p400: {sample: mix_e071_p400, deck: triaxial_drained, label: "400 kPa",
+  drained_p400: {sample: mix_p400, deck: triaxial_drained, label: "400 kPa (e 0.69)",
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
   und_e069_p100: {sample: und_e069_p100, deck: triaxial_undrained, label: "e 0.69, 100 kPa", vars: {ea_max: 0.20}}
   und_e069_p300: {sample: und_e069_p300, deck: triaxial_undrained, label: "e 0.69, 300 kPa", vars: {ea_max: 0.20}}
-  und_e069_p510: {sample: und_e069_p510, deck: triaxial_undrained, label: "e 0.69, 510 kPa", vars: {ea_max: 0.20}}
+  und_p510:      {sample: und_p510, deck: triaxial_undrained, label: "510 kPa, mu_comp 0.4", vars: {ea_max: 0.20}}
   und_e082_p100: {sample: und_e082_p100, deck: triaxial_undrained, label: "e 0.82, 100 kPa", vars: {ea_max: 0.20}}
-  und_e082_p300: {sample: und_e082_p300, deck: triaxial_undrained, label: "e 0.82, 300 kPa", vars: {ea_max: 0.20}}
-  und_e082_p510: {sample: und_e082_p510, deck: triaxial_undrained, label: "e 0.82, 510 kPa", vars: {ea_max: 0.20}}
   cyc_a002: {sample: cyc_e062, deck: cyclic, label: "0.2 %", vars: {amplitude: 0.002, cycles: 50}}
   cyc_a005: {sample: cyc_e062, deck: cyclic, label: "0.5 %", vars: {amplitude: 0.005, cycles: 50}}
   cyc_a010: {sample: cyc_e062, deck: cyclic, label: "1 %", vars: {amplitude: 0.010, cycles: 50}}
@@ -116,7 +120,7 @@ groups:
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],
-         runs: [und_e069_p100, und_e069_p300, und_e069_p510, und_e082_p100, und_e082_p300, und_e082_p510],
+         runs: [und_e069_p100, und_e069_p300, und_p510, und_e082_p100],
          plots: [q-p, q-ea]}
   "19": {title: "Figs. 19-20: cyclic undrained, 0.2, 0.5 and 1 %, 50 cycles", figures: [19, 20],
          runs: [cyc_a002, cyc_a005, cyc_a010], plots: [cyclic-q-p, cyclic-q-ea, du-n]}
