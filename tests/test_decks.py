@@ -160,24 +160,34 @@ def test_undrained_and_cyclic_keep_volume(runs):
 
 
 @pytest.mark.parametrize("cell", ["walls", "periodic"])
-@pytest.mark.parametrize("deck", ["triaxial_undrained", "cyclic"])
-def test_inertial_number_stays_at_target_while_p_falls(runs, deck, cell):
-    """Undrained and cyclic, both cells: the axial rate follows the current p' so that the
-    measured inertial number (walls: fix tropdem/cell, largest true wall strain rate; periodic:
-    the true axial rate of the box; d50, current p) stays at the target while p' falls to a
-    fraction of p0. With the rate fixed at p0 it would grow as sqrt(p0/p') (x2 here).
-    Tolerance 1 %: the rate uses the p of the step before. The periodic cell (its default
-    sample prepared on the way) keeps the volume."""
+@pytest.mark.parametrize("deck", ["triaxial_undrained", "cyclic", "triaxial_drained"])
+def test_inertial_number_stays_at_target(runs, deck, cell):
+    """Undrained, cyclic and drained (with its unload-reload loop), both cells: the axial rate
+    follows the current p' (common/legs.in, lab_load.in: erate_now) so that the measured
+    inertial number (walls: fix tropdem/cell, largest true wall strain rate; periodic: the true
+    axial rate of the box; d50, current p) stays at the target while p' falls to a fraction of
+    p0 (undrained, cyclic) or rises above p0 (drained; there a rate fixed at p0 gave I <= target
+    only in engineering terms: its true rate grows as 1/(1 - eps_a)). With the rate fixed at p0
+    it would grow as sqrt(p0/p') (x2 here). Tolerance 1 %: the rate uses the p of the step
+    before. The periodic cell (its default sample prepared on the way) keeps the volume
+    (undrained, cyclic) or sigma_3 = p0 (drained)."""
     run_deck(deck, runs, name=f"{deck}_{cell}_inum", cell=cell)
     t = thermo(runs / f"{deck}_{cell}_inum" / "thermo.txt")
-    if cell == "periodic":
-        assert np.abs(t["ev"]).max() < 1e-9
     target = 2e-3                                                  # quick preset
-    assert t["p"].min() < 0.3 * t["p"][0]                          # p' falls a lot
+    if deck == "triaxial_drained":
+        late = t["ea"] > 0.005
+        for s in ("sxx", "syy"):
+            assert np.abs(t[s][late] / 1e5 - 1).max() < 0.05, s
+        assert t["p"].max() > 1.3 * t["p"][0]                      # p' rises a lot
+    else:
+        if cell == "periodic":
+            assert np.abs(t["ev"]).max() < 1e-9
+        assert t["p"].min() < 0.3 * t["p"][0]                      # p' falls a lot
     later = t["step"] > 0                                          # the step-0 row: no motion yet
     assert t["inum"][later].max() <= 1.01 * target
     assert np.median(t["inum"][later]) == pytest.approx(target, rel=0.01)
     # the same from the strain path itself: true axial rate between thermo rows, the mean p'
+    # (rows across a strain reversal excluded: there the path goes back and forth)
     s = summary(runs / f"{deck}_{cell}_inum" / "summary.json")
     d50_sqrt_rho = s["inertial_target"] / s["strain_rate"] * np.sqrt(s["p0"])   # rate at p0
     ea, p = t["ea"], t["p"]
@@ -185,10 +195,21 @@ def test_inertial_number_stays_at_target_while_p_falls(runs, deck, cell):
     inum = rate * d50_sqrt_rho / np.sqrt(0.5 * (p[1:] + p[:-1]))
     assert np.percentile(inum, 90) <= 1.02 * target
     assert np.median(inum) == pytest.approx(target, rel=0.03)
-    if deck == "triaxial_undrained":
-        assert t["ea"][-1] == pytest.approx(0.05, abs=1e-5)      # stopped at ea_max
-    else:
+    if deck == "cyclic":
         assert t["cycle"][-1] == pytest.approx(3.0, abs=1e-3)
+    else:
+        assert t["ea"][-1] == pytest.approx(0.05, abs=1e-5)      # stopped at ea_max
+    if deck == "triaxial_drained":
+        # the loop at 2 % (quick preset): one leg up to it, one down by loop_depth 0.4 %, one up
+        # to ea_max, each stopped on the first step past its end (legs.txt: the start steps)
+        legs = np.loadtxt(runs / f"{deck}_{cell}_inum" / "legs.txt", dtype=int)
+        assert list(legs[:, 1]) == [0, 1, 2]
+        row = np.abs(np.diff(ea)).max()
+        one_step = (np.abs(np.diff(ea)) / np.diff(t["step"]).clip(min=1)).max() * (1 + 1e-6)
+        top, bottom = ea[t["step"] <= legs[1, 0]].max(), ea[t["step"] >= legs[1, 0]].min()
+        assert 0.02 - row <= top <= 0.02 + one_step
+        assert 0.016 - one_step <= bottom <= 0.016 + row
+        assert np.all(np.diff(ea[t["step"] >= legs[2, 0]]) > 0)   # reloads to the end
 
 
 def test_oedometer_lateral_strain_zero_and_k0(runs):
@@ -222,27 +243,30 @@ def test_oedometer_on_sigma_v(runs):
     assert proc.returncode != 0 and "ERROR: -var oedo_on q" in proc.stdout
 
 
-def test_resume_after_kill_gives_the_same_final_state(runs, tmp_path):
-    """Kill a drained test after its last checkpoint (every 2000 steps: 10000 of 10794 at
-    dtfactor 0.4), resume it: no row or frame is lost or written twice and the final state is
-    that of an uninterrupted run.
+@pytest.mark.parametrize("cell", ["walls", "periodic"])
+def test_resume_after_kill_gives_the_same_final_state(runs, cell):
+    """Kill a drained test after its last checkpoint (every 1500 steps here: 9000 of about
+    10000 at dtfactor 0.4, in the last of its three legs, legs.txt), resume it: no row or frame
+    is lost or written twice and the final state is that of an uninterrupted run.
 
     A restarted LAMMPS run rebuilds its neighbour lists at set-up, so forces are summed in
     another order: the continuation is exact to the printed digits for ~2000-3000 steps (2808
     measured from step 18000 on the reused quick sample), then that round-off grows
     chaotically (faster with Cundall damping, whose sign(v) flips on it). The test therefore
     runs without local damping and kills near the end."""
-    opts = {"damping": 0}
-    run_deck("triaxial_drained", runs, name="drained_ref", **opts)
-    nsteps = summary(runs / "drained_ref" / "summary.json")["steps"]
-    last_ckpt = (nsteps - 1) // 2000 * 2000          # quick preset: ckpt_every 2000
-    assert last_ckpt > 0
-    cmd = deck_cmd("triaxial_drained", runs, name="drained_killed", **opts)
+    opts = {"damping": 0, "ckpt_every": 1500, "cell": cell}
+    ref, killed = f"drained_ref_{cell}", f"drained_killed_{cell}"
+    run_deck("triaxial_drained", runs, name=ref, **opts)
+    nsteps = summary(runs / ref / "summary.json")["steps"]
+    last_ckpt = (nsteps - 1) // 1500 * 1500
+    legs = np.loadtxt(runs / ref / "legs.txt", dtype=int)
+    assert last_ckpt > legs[-1, 0]                    # the checkpoint is in the last leg
+    cmd = deck_cmd("triaxial_drained", runs, name=killed, **opts)
     proc = subprocess.Popen(cmd, cwd=runs.parent, stdout=subprocess.DEVNULL,
                             stderr=subprocess.STDOUT,
                             env=engine_env({"OMP_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"}),
                             start_new_session=True)
-    rundir = runs / "drained_killed"
+    rundir = runs / killed
     deadline = time.time() + 300
     # kill once the checkpoint is complete: the run has written a thermo row after it (a kill
     # while it is being written would resume from the one before, too far back to compare)
@@ -257,19 +281,25 @@ def test_resume_after_kill_gives_the_same_final_state(runs, tmp_path):
     proc.wait()
     assert not (rundir / "summary.json").exists(), "the run finished before the kill"
     killed_rows = len(thermo(rundir / "thermo.txt")["step"])
-    run_deck("triaxial_drained", runs, name="drained_killed", resume="yes", **opts)
-    a = thermo(runs / "drained_ref" / "thermo.txt")
+    run_deck("triaxial_drained", runs, name=killed, resume="yes", **opts)
+    a = thermo(runs / ref / "thermo.txt")
     b = thermo(rundir / "thermo.txt")
     assert killed_rows < len(b["step"])
     assert np.array_equal(a["step"], b["step"]), "rows lost or duplicated"
+    # periodic cell: the set-up of a run (here the resumed one) evaluates the contact forces
+    # without the box's affine relative velocity (pair granular/tropdem: the box change is
+    # counted from the next step on), so the resumed rows depart at once by a little: measured
+    # 1.5e-5 of sigma_xx, 2.7e-5 of q (the wall cell: to the printed digits)
+    tol = 1e-6 if cell == "walls" else 3e-4
     for c in ("ea", "sxx", "szz", "q", "e"):
-        assert np.allclose(b[c], a[c], rtol=1e-6, atol=1e-9 * np.abs(a[c]).max()), c
-    frames_a = sorted(p.name for p in (runs / "drained_ref").glob("*.dump"))
+        assert np.allclose(b[c], a[c], rtol=tol, atol=1e-9 * np.abs(a[c]).max()), c
+    frames_a = sorted(p.name for p in (runs / ref).glob("*.dump"))
     frames_b = sorted(p.name for p in rundir.glob("*.dump"))
     assert frames_a == frames_b
-    sa, sb = summary(runs / "drained_ref" / "summary.json"), summary(rundir / "summary.json")
+    assert np.array_equal(np.loadtxt(rundir / "legs.txt", dtype=int), legs)
+    sa, sb = summary(runs / ref / "summary.json"), summary(rundir / "summary.json")
     assert sb["steps"] == sa["steps"]
-    assert sb["q"] == pytest.approx(sa["q"], rel=1e-6)
+    assert sb["q"] == pytest.approx(sa["q"], rel=tol)
 
 
 def test_cyclic_resume_continues_the_leg_of_the_checkpoint(runs):
