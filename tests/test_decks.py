@@ -159,22 +159,30 @@ def test_undrained_and_cyclic_keep_volume(runs):
     assert list(legs[:, 1]) == list(range(7))                    # 0->A, 5 half cycles, -A->0
 
 
-@pytest.mark.parametrize("cell", ["walls", "periodic"])
-@pytest.mark.parametrize("deck", ["triaxial_undrained", "cyclic", "triaxial_drained"])
+@pytest.mark.parametrize("deck,cell", [(d, c) for d in ("triaxial_undrained", "cyclic",
+                                                         "triaxial_drained")
+                                       for c in ("walls", "periodic")] + [("oedometer", "walls")])
 def test_inertial_number_stays_at_target(runs, deck, cell):
-    """Undrained, cyclic and drained (with its unload-reload loop), both cells: the axial rate
-    follows the current p' (common/legs.in, lab_load.in: erate_now) so that the measured
-    inertial number (walls: fix tropdem/cell, largest true wall strain rate; periodic: the true
-    axial rate of the box; d50, current p) stays at the target while p' falls to a fraction of
-    p0 (undrained, cyclic) or rises above p0 (drained; there a rate fixed at p0 gave I <= target
-    only in engineering terms: its true rate grows as 1/(1 - eps_a)). With the rate fixed at p0
-    it would grow as sqrt(p0/p') (x2 here). Tolerance 1 %: the rate uses the p of the step
-    before. The periodic cell (its default sample prepared on the way) keeps the volume
-    (undrained, cyclic) or sigma_3 = p0 (drained)."""
+    """Undrained, cyclic and drained (with its unload-reload loop), both cells, and the
+    oedometer: the axial rate follows the current p' (common/legs.in, lab_load.in: erate_now)
+    so that the measured inertial number (walls: fix tropdem/cell, largest true wall strain
+    rate; periodic: the true axial rate of the box; d50, current p) stays at the target while
+    p' falls to a fraction of p0 (undrained, cyclic) or rises above p0 (drained: a rate fixed
+    at p0 gave I <= target only in engineering terms, its true rate grows as 1/(1 - eps_a);
+    oedometer: a constant stress rate gave up to 8.5 x the target early in the loading, where
+    the loose sample is soft). With the rate fixed at p0 it would grow as sqrt(p0/p') (x2
+    here). Tolerance 1 %: the rate uses the p of the step before. The periodic cell (its
+    default sample prepared on the way) keeps the volume (undrained, cyclic) or sigma_3 = p0
+    (drained)."""
     run_deck(deck, runs, name=f"{deck}_{cell}_inum", cell=cell)
     t = thermo(runs / f"{deck}_{cell}_inum" / "thermo.txt")
     target = 2e-3                                                  # quick preset
-    if deck == "triaxial_drained":
+    if deck == "oedometer":
+        assert t["p"].max() > 9 * t["p"][0]                        # p' rises tenfold
+        assert np.all(t["ex"] == 0.0) and np.all(t["ey"] == 0.0)
+        hold = t["step"] >= np.loadtxt(runs / f"{deck}_{cell}_inum" / "legs.txt")[2, 0]
+        assert t["inum"][hold].max() < target                     # the hold at p0: below it
+    elif deck == "triaxial_drained":
         late = t["ea"] > 0.005
         for s in ("sxx", "syy"):
             assert np.abs(t[s][late] / 1e5 - 1).max() < 0.05, s
@@ -197,6 +205,8 @@ def test_inertial_number_stays_at_target(runs, deck, cell):
     assert np.median(inum) == pytest.approx(target, rel=0.03)
     if deck == "cyclic":
         assert t["cycle"][-1] == pytest.approx(3.0, abs=1e-3)
+    elif deck == "oedometer":
+        assert t["szz"][-1] == pytest.approx(1e5, rel=0.03)
     else:
         assert t["ea"][-1] == pytest.approx(0.05, abs=1e-5)      # stopped at ea_max
     if deck == "triaxial_drained":
@@ -238,7 +248,7 @@ def test_oedometer_on_sigma_v(runs):
     """-var oedo_on sv: the axial stress itself reaches oedo_max; a bad value is an ERROR."""
     run_deck("oedometer", runs, name="oedo_sv", oedo_on="sv", oedo_max=5e5)
     t = thermo(runs / "oedo_sv" / "thermo.txt")
-    assert t["szz"].max() == pytest.approx(5e5, rel=0.05) and t["p"].max() < 4.5e5   # servo lag
+    assert t["szz"].max() == pytest.approx(5e5, rel=0.01) and t["p"].max() < 4.5e5   # K0 < 1
     proc = run_deck("oedometer", runs, name="oedo_bad", oedo_on="q", check=False)
     assert proc.returncode != 0 and "ERROR: -var oedo_on q" in proc.stdout
 

@@ -18,7 +18,7 @@ header1() {
 if [ "$mode" = fresh ]; then
   rm -f "$dir"/thermo.txt "$dir"/resume.in "$dir"/summary.json "$dir"/ckpt.*.restart \
         "$dir"/particles.*.dump "$dir"/contacts.*.dump "$dir"/reference.in "$dir"/log.lammps "$dir"/legs.txt \
-        "$dir"/reversal.in
+        "$dir"/reversal.in "$dir"/hold.in
   exit 0
 fi
 if [ "$mode" = finish ]; then
