@@ -251,6 +251,12 @@ def test_oedometer_on_sigma_v(runs):
     assert t["szz"].max() == pytest.approx(5e5, rel=0.01) and t["p"].max() < 4.5e5   # K0 < 1
     proc = run_deck("oedometer", runs, name="oedo_bad", oedo_on="q", check=False)
     assert proc.returncode != 0 and "ERROR: -var oedo_on q" in proc.stdout
+    # a loading that does not reach oedo_max by the step limit (3 oedo_strain at the floor
+    # rate; the quick sample needs 0.185) stops with an ERROR naming oedo_strain
+    proc = run_deck("oedometer", runs, name="oedo_short", oedo_strain=0.001, check=False)
+    assert proc.returncode == 2
+    assert "ERROR: oedo_short: leg 0 did not reach its end" in proc.stdout
+    assert "-var oedo_strain" in proc.stdout
 
 
 @pytest.mark.parametrize("cell", ["walls", "periodic"])
