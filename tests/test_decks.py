@@ -248,7 +248,10 @@ def test_oedometer_on_sigma_v(runs):
     """-var oedo_on sv: the axial stress itself reaches oedo_max; a bad value is an ERROR."""
     run_deck("oedometer", runs, name="oedo_sv", oedo_on="sv", oedo_max=5e5)
     t = thermo(runs / "oedo_sv" / "thermo.txt")
-    assert t["szz"].max() == pytest.approx(5e5, rel=0.01) and t["p"].max() < 4.5e5   # K0 < 1
+    assert t["szz"].max() == pytest.approx(5e5, rel=0.05) and t["p"].max() < 4.5e5   # K0 < 1
+    # the loading stops on the first step with the measured sigma_v >= oedo_max (reversal.in)
+    rev = dict(ln.split()[1::2] for ln in (runs / "oedo_sv" / "reversal.in").read_text().splitlines())
+    assert 5e5 <= float(rev["s_rev"]) < 1.002 * 5e5
     proc = run_deck("oedometer", runs, name="oedo_bad", oedo_on="q", check=False)
     assert proc.returncode != 0 and "ERROR: -var oedo_on q" in proc.stdout
     # a loading that does not reach oedo_max by the step limit (3 oedo_strain at the floor
