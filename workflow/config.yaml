@@ -43,7 +43,10 @@ samples:
   # Fig. 15: oedometer, real e 1.06 and 1.51 through the factor 1.6 of Table 1; loaded until
   # p' = oedo_max (3 MPa: the paper compares up to p' = 3 MPa), unloaded to p0
   oedo_e066: {overlaps: {paper: 2000}, target_e: {paper: 0.6625}}
-  oedo_e094: {overlaps: {paper: 2000}, target_e: {paper: 0.944}}
+  # (real 1.51 -> 0.944 cannot be made at paper size: compaction at 100 kPa with mu_comp
+  # 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.903 / 0.896 / 0.879 / 0.895 / 0.890, measured at
+  # commit 0331a47; the looser sample is the preset's compaction, mu_comp 0.4, e = 0.903)
+  oedo_e090: {overlaps: {paper: 2000}}
   # Fig. 16: drained, e = 0.71, three confining pressures (the paper does not list them; ours)
   mix_e071_p200: {p0: 200e3, overlaps: {paper: 2000}, target_e: {paper: 0.71}}
   # at 400 kPa e = 0.71 cannot be made: measured at paper size (fast level, commit bba418d),
@@ -83,7 +86,7 @@ runs:
   mur_005: {sample: mix_e071, deck: triaxial_drained, label: "fine mu_r 0.05",
             vars: {ea_max: 0.50, loop1: 1, loop2: 1, loop3: 1, mur_f: 0.05}}
   oedo_e066: {sample: oedo_e066, deck: oedometer, label: "e0 0.66 (real 1.06)", vars: {oedo_max: 3.0e6}}
-  oedo_e094: {sample: oedo_e094, deck: oedometer, label: "e0 0.94 (real 1.51)", vars: {oedo_max: 3.0e6}}
+  oedo_e090: {sample: oedo_e090, deck: oedometer, label: "e0 0.90 (real 1.44)", vars: {oedo_max: 3.0e6}}
   drained_p100: {sample: mix_e071, deck: triaxial_drained, label: "100 kPa",
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
   drained_p200: {sample: mix_e071_p200, deck: triaxial_drained, label: "200 kPa",
@@ -116,7 +119,7 @@ groups:
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
          runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true}
-  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e094], plots: [e-logp, e-logsv, k0-sv]}
+  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e090], plots: [e-logp, e-logsv, k0-sv]}
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],
