@@ -8,11 +8,14 @@
 #   sh run_files.sh finish RUNDIR   thermo.txt: keep the first header line only (a resumed run
 #                                   appends below its own; LAMMPS' fix print writes one more)
 mode="$1"; dir="$2"
-# thermo.txt with its first line and every row once, no other comment line (a run that starts
-# on an output step, as a cyclic leg may, prints that step's row again at its set-up)
+# thermo.txt with its first line and every row once (the first written), no other comment
+# line, and no row after step $1 if given (a run that starts on an output step, as a cyclic leg
+# or a resumed run may, prints that step's row again at its set-up: from forces computed anew,
+# in the periodic cell after the box change at the end of that step, so it is not the row the
+# uninterrupted run wrote)
 header1() {
   [ -f "$dir/thermo.txt" ] || return 0
-  awk -v s="$1" 'NR == 1 || (!/^#/ && (s == "" || $1 + 0 < s + 0) && !seen[$1]++)' "$dir/thermo.txt" \
+  awk -v s="$1" 'NR == 1 || (!/^#/ && (s == "" || $1 + 0 <= s + 0) && !seen[$1]++)' "$dir/thermo.txt" \
     > "$dir/thermo.txt.tmp" && mv "$dir/thermo.txt.tmp" "$dir/thermo.txt"
 }
 if [ "$mode" = fresh ]; then
@@ -35,8 +38,8 @@ for f in $(ls "$dir"/ckpt.*.restart 2>/dev/null | sed 's/.*ckpt\.\([0-9]*\)\.res
   best="$dir/ckpt.$f.restart"; step=$f; prevsize=$size
 done
 [ -n "$best" ] || exit 0
-# thermo rows and dump frames from the checkpoint step on are written again by the resumed run
-# (its set-up prints the row of the checkpoint step)
+# thermo rows and dump frames after the checkpoint step are written again by the resumed run
+# (the row of the checkpoint step, which its set-up prints again, is kept from this run)
 header1 "$step"
 for f in "$dir"/particles.*.dump "$dir"/contacts.*.dump; do
   [ -e "$f" ] || continue
