@@ -1,6 +1,7 @@
 """Runs without surprises, on the quick preset: samples reused and never replaced,
 unknown options refused, signals that stop the run cleanly, resume, no plugin warnings."""
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -11,7 +12,7 @@ import pytest
 
 from tropdem_post.thermo import read_thermo
 from decks_helpers import DECKS, deck_cmd, run_deck, summary, thermo
-from lmprun import LMP
+from lmprun import LMP, engine_env, lmp_command
 
 ENV = {"OMP_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"}
 
@@ -267,6 +268,144 @@ def test_resume_without_checkpoint_leaves_nothing(runs):
     assert "no checkpoint" in errors(proc)[0] and "never_ran" in errors(proc)[0]
     assert not (runs / "never_ran").exists()
 
+
+
+# the lab decks on short paths (quick preset), without local damping (its sign(v) amplifies
+# round-off fastest), and the checkpoint to resume from, mid-test: the drained one inside its
+# unload-reload loop (0.01 -> 0.006), the cyclic one in its second leg (A -> -A), the
+# oedometer before its load reversal (step 3753)
+RESUMED = {
+    "triaxial_drained": ({"ea_max": 0.015, "loop1": 0.01}, 2000),
+    "triaxial_undrained": ({"ea_max": 0.012}, 2000),
+    "cyclic": ({"cycles": 1}, 2000),
+    "oedometer": ({"oedo_max": 3e5, "oedo_strain": 0.01}, 2000),
+}
+
+
+def killed_after(src: Path, dst: Path, ckpt_step: int):
+    """``dst``: the run folder ``src`` (a finished run) as a run killed right after it wrote
+    its checkpoint of step ``ckpt_step`` leaves it: no later checkpoint, no summary, no
+    reversal (oedometer) after that step."""
+    shutil.copytree(src, dst)
+    (dst / "summary.json").unlink()
+    for ckpt in dst.glob("ckpt.*.restart"):
+        if int(ckpt.name.split(".")[1]) > ckpt_step:
+            ckpt.unlink()
+    rev = dst / "reversal.in"
+    if rev.exists():
+        t_rev = float(rev.read_text().split()[3])
+        if t_rev > ckpt_step * summary(src / "summary.json")["dt"]:
+            rev.unlink()
+
+
+def test_killed_after_leaves_what_a_kill_leaves(tmp_path):
+    """The helper above: checkpoints up to the kill, no summary; a reversal after it goes."""
+    src = tmp_path / "src"
+    src.mkdir()
+    for n in (2000, 4000, 6000):
+        (src / f"ckpt.{n}.restart").write_text("x")
+    (src / "summary.json").write_text('{"dt": 1e-3}')
+    (src / "reversal.in").write_text("variable t_rev equal 5.0\nvariable s_rev equal 1\n")
+    killed_after(src, tmp_path / "a", 4000)
+    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == [
+        "ckpt.2000.restart", "ckpt.4000.restart"]
+    killed_after(src, tmp_path / "b", 6000)
+    assert (tmp_path / "b" / "reversal.in").exists()
+
+
+@pytest.mark.parametrize("deck, cell, nprocs", [
+    (d, c, n) for d in RESUMED for c in ("walls", "periodic") for n in (1, 2)
+    if not (d == "oedometer" and c == "periodic")
+    and (n == 1 or d == "triaxial_drained" or (d, c) == ("cyclic", "periodic"))])
+def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cell, nprocs):
+    """Every lab deck, both cells, 1 and 2 MPI ranks: a run killed after a checkpoint and
+    resumed (-var resume yes) writes the rows of the uninterrupted run. Up to the checkpoint
+    step they are that run's own rows. After it, the wall cell continues to the printed
+    digits (10 significant) for the 300 steps compared; the periodic cell within 2e-3 of each
+    column's range + 2e-4 of its size (measured: q, p 1e-4 of the range at the first row, up to
+    1e-3 by 300 steps; the bug below is 0.7 of the range): a resumed run, as any
+    new run command, computes the forces anew at its set-up, after fix deform changed the box
+    at the end of the checkpoint step, so it equals the uninterrupted run split into two runs
+    there (test_periodic_resume_is_the_run_split_at_the_checkpoint), not the single run.
+    Further on that round-off grows chaotically and only the path is compared: the drained
+    test's axial strain is prescribed by the time and follows it in every row (a resumed
+    periodic cell that counted the strain before the checkpoint twice jumped from eps_a 0.0107
+    to 0.0214 at the first row), and each test ends where it should."""
+    opts, ckpt = RESUMED[deck]
+    runs = tmp_path / "runs"
+    kw = dict(opts, cell=cell, damping=0)
+    run_deck(deck, runs, nprocs=nprocs, name="whole", **kw)
+    killed_after(runs / "whole", runs / "resumed", ckpt)
+    proc = run_deck(deck, runs, nprocs=nprocs, name="resumed", resume="yes", **kw)
+    assert f"(step {ckpt})" in proc.stdout
+    text = (runs / "resumed" / "thermo.txt").read_text().splitlines()
+    assert sum(ln.startswith("#") for ln in text) == 1
+    a, b = thermo(runs / "whole" / "thermo.txt"), thermo(runs / "resumed" / "thermo.txt")
+    # the same rows; the end of a test halted by a condition (undrained: ea_max, cyclic: a
+    # leg's end) may move by a step with the round-off
+    end_a, end_b = a["step"][-1], b["step"][-1]
+    assert abs(end_a - end_b) <= 10, (end_a, end_b)
+    n = int(np.sum(a["step"] < min(end_a, end_b)))
+    assert np.array_equal(a["step"][:n], b["step"][:n]), "rows lost or duplicated"
+    assert np.unique(b["step"]).size == b["step"].size
+    before = a["step"][:n] <= ckpt
+    window = a["step"][:n] <= ckpt + 300
+    assert window.sum() > before.sum() + 3
+    for c in ("ea", "q", "p", "e", "ev", "sxx", "szz"):
+        x, y = a[c][:n], b[c][:n]
+        assert np.array_equal(x[before], y[before]), c
+        size = np.abs(a[c]).max()
+        tol = 2e-9 * size + (0 if cell == "walls" else 2e-3 * np.ptp(a[c]) + 2e-4 * size) + 1e-12
+        worst = np.abs(x - y)[window].max()
+        assert worst <= tol, f"{c}: {worst:.3g} off within 300 steps of the resume (tolerance {tol:.3g})"
+    if deck == "triaxial_drained":
+        assert np.allclose(b["ea"][:n], a["ea"][:n], rtol=0, atol=1e-12)
+        assert b["ea"][-1] == pytest.approx(opts["ea_max"], abs=1e-5)     # to a step
+    elif deck == "triaxial_undrained":
+        assert b["ea"][-1] == pytest.approx(opts["ea_max"], abs=1e-5)
+    elif deck == "cyclic":
+        assert b["cycle"][-1] == pytest.approx(opts["cycles"], abs=1e-3)
+        legs_a = np.loadtxt(runs / "whole" / "legs.txt", dtype=int)
+        legs_b = np.loadtxt(runs / "resumed" / "legs.txt", dtype=int)
+        assert np.array_equal(legs_a[:, 1], legs_b[:, 1])
+        assert np.abs(legs_a[:, 0] - legs_b[:, 0]).max() <= 10
+    else:
+        assert b["szz"][-1] == pytest.approx(1e5, rel=0.03)
+        assert (runs / "resumed" / "reversal.in").exists()
+
+
+def test_periodic_resume_is_the_run_split_at_the_checkpoint(tmp_path):
+    """The periodic cell (undrained deck): a run resumed from its checkpoint of step 2000 gives
+    the rows, to the printed digits, of the uninterrupted run split into two run commands at
+    step 2000 (the same deck with 'run 2000 upto' before its run), every row: the checkpoint
+    holds the whole state, and what differs from the single run is the set-up of a new run."""
+    decks = tmp_path / "decks"
+    shutil.copytree(DECKS, decks)
+    deck = decks / "triaxial_undrained.in"
+    one_run = "include ${deckdir}/common/lab_output.in\nrun ${nsteps_max} upto\n"
+    assert one_run in deck.read_text()
+    deck.write_text(deck.read_text().replace(one_run, one_run.replace(
+        "run ${nsteps_max}", "run 2000 upto\nvariable lz_run equal $(lz:%.17g)\nrun ${nsteps_max}")))
+    runs = tmp_path / "runs"
+    kw = dict(RESUMED["triaxial_undrained"][0], cell="periodic", damping=0)
+    run_deck("triaxial_undrained", runs, name="whole", **kw)
+    killed_after(runs / "whole", runs / "resumed", 2000)
+    run_deck("triaxial_undrained", runs, name="resumed", resume="yes", **kw)
+    split = subprocess.run(lmp_command(["-in", str(deck), "-nocite", "-log", "none", "-var",
+                                        "deckdir", str(decks), "-var", "runs", str(runs),
+                                        "-var", "preset", "quick", "-var", "name", "split"]
+                                       + [w for k, v in kw.items() for w in ("-var", k, str(v))]),
+                           cwd=tmp_path, env=engine_env(ENV), capture_output=True, text=True)
+    assert split.returncode == 0, split.stdout[-2000:]
+    a, b = thermo(runs / "split" / "thermo.txt"), thermo(runs / "resumed" / "thermo.txt")
+    assert np.array_equal(a["step"], b["step"])
+    for c in ("ea", "q", "p", "e", "sxx", "szz"):
+        assert np.allclose(b[c], a[c], rtol=2e-9, atol=1e-12), c
+    # and the single run differs from both by more than that after step 2000
+    w = thermo(runs / "whole" / "thermo.txt")
+    steps, iw, ia = np.intersect1d(w["step"], a["step"], return_indices=True)
+    later = steps > 2000
+    assert later.sum() > 3 and not np.allclose(w["q"][iw][later], a["q"][ia][later], rtol=2e-9)
 
 # ------------------------------------------------------------------ 6. warnings
 
