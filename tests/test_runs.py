@@ -374,6 +374,28 @@ def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cel
         assert (runs / "resumed" / "reversal.in").exists()
 
 
+def test_resume_with_other_options_is_refused(runs):
+    """A resume continues the test it was started as: with another option that makes the test
+    (here the amplitude, and the thermo rows) it stops with an ERROR naming what changed,
+    before any output, and a resume with the run's own options then completes it."""
+    run_deck("cyclic", runs, name="keyed", cycles=1)
+    assert "cyclic amplitude 0.005 cycles 1" in (runs / "keyed" / "run.key").read_text()
+    killed_after(runs / "keyed", runs / "keyed_killed", 2000)
+    rundir = runs / "keyed_killed"
+    proc = run_deck("cyclic", runs, check=False, name="keyed_killed", resume="yes", cycles=1,
+                    amplitude=0.004, nthermo=200)
+    assert proc.returncode == 2
+    err = errors(proc)
+    assert err and "was started with other options" in err[0], proc.stdout[-1500:]
+    assert "amplitude 0.005 -> 0.004" in err[0] and "nthermo 300 -> 200" in err[0]
+    assert "cycles" not in err[0]
+    assert "Setting up Verlet run" not in proc.stdout
+    assert not (rundir / "summary.json").exists()
+    run_deck("cyclic", runs, name="keyed_killed", resume="yes", cycles=1)
+    a, b = thermo(runs / "keyed" / "thermo.txt"), thermo(rundir / "thermo.txt")
+    assert b["cycle"][-1] == pytest.approx(1.0, abs=1e-3)
+    assert np.array_equal(a["step"][a["step"] <= 2000], b["step"][b["step"] <= 2000])
+
 def test_periodic_resume_is_the_run_split_at_the_checkpoint(tmp_path):
     """The periodic cell (undrained deck): a run resumed from its checkpoint of step 2000 gives
     the rows, to the printed digits, of the uninterrupted run split into two run commands at

@@ -7,6 +7,8 @@
 #                                   a checkpoint (or RUNDIR) change nothing and write nothing
 #   sh run_files.sh finish RUNDIR   thermo.txt: keep the first header line only (a resumed run
 #                                   appends below its own; LAMMPS' fix print writes one more)
+#   sh run_files.sh key    RUNDIR   RUNDIR/key.in: do a resume's options (run.key.now) match
+#                                   those of the run's start (run.key)?
 mode="$1"; dir="$2"
 # thermo.txt with its first line and every row once (the first written), no other comment
 # line, and no row after step $1 if given (a run that starts on an output step, as a cyclic leg
@@ -21,11 +23,33 @@ header1() {
 if [ "$mode" = fresh ]; then
   rm -f "$dir"/thermo.txt "$dir"/resume.in "$dir"/summary.json "$dir"/ckpt.*.restart \
         "$dir"/particles.*.dump "$dir"/contacts.*.dump "$dir"/reference.in "$dir"/log.lammps "$dir"/legs.txt \
-        "$dir"/reversal.in
+        "$dir"/reversal.in "$dir"/run.key "$dir"/key.in
   exit 0
 fi
 if [ "$mode" = finish ]; then
   header1 ""
+  exit 0
+fi
+# the options of a resume (run.key.now) against those of the run's start (run.key, name value
+# pairs): RUNDIR/key.in with key_same (1: the same, or a run started before run.key existed)
+# and key_diff (what changed)
+if [ "$mode" = key ]; then
+  diff=""
+  if [ -f "$dir/run.key" ]; then
+    diff=$(awk 'NR == FNR { for (i = 1; i < NF; i += 2) was[$i] = $(i + 1); next }
+      { for (i = 1; i < NF; i += 2) { now[$i] = 1
+          if (!($i in was)) out = out sep $i " (none) -> " $(i + 1)
+          else if (was[$i] != $(i + 1)) out = out sep $i " " was[$i] " -> " $(i + 1)
+          if (out != "") sep = ", " } }
+      END { for (k in was) if (!(k in now)) { out = out sep k " " was[k] " -> (none)"; sep = ", " }
+            print out }' "$dir/run.key" "$dir/run.key.now")
+  fi
+  rm -f "$dir/run.key.now"
+  if [ -z "$diff" ]; then
+    printf 'variable key_same equal 1\nvariable key_diff string none\n' > "$dir/key.in"
+  else
+    printf 'variable key_same equal 0\nvariable key_diff string "%s"\n' "$diff" > "$dir/key.in"
+  fi
   exit 0
 fi
 [ -d "$dir" ] || exit 0
