@@ -141,6 +141,14 @@ def test_report_undrained_envelope_verdict(tmp_path, monkeypatch):
         fake_run(runs_dir, "fast", key, {"ea": ea, "p": p, "q": 1.2 * p * ea / 0.2, "e": 0.69 + 0 * ea}, {})
     text = report.section(CONFIG, "fast", "17", tmp_path)
     assert verdicts(text) == ["reproduced"] and "1.200" in text and "2.1" in text  # wall time 2.1 min
+    # the group's config notes (what differs from the paper) are in its section, under a
+    # heading that a group without notes does not get
+    notes = ["e 0.82 cannot be made at 510 kPa (measured)", "second note"]
+    cfg = dict(CONFIG, groups=dict(CONFIG["groups"], **{"17": dict(CONFIG["groups"]["17"], notes=notes)}))
+    with_notes = report.section(cfg, "fast", "17", tmp_path)
+    assert all(f"- {n}" in with_notes for n in notes) and "What differs from the paper" in with_notes
+    cfg["groups"]["17"] = {k: v for k, v in CONFIG["groups"]["17"].items() if k != "notes"}
+    assert "What differs from the paper" not in report.section(cfg, "fast", "17", tmp_path)
     t = (runs_dir / f"fast_{keys[0]}" / "thermo.txt")
     lines = t.read_text().splitlines()
     w = lines[-1].split()

@@ -594,7 +594,13 @@ def section(cfg: dict, level: str, group: str, report_dir: Path) -> str:
     out += figure_lines(Path(lv["out"]), group, report_dir) + [""]
     out += ["**Claims**", "", table_md(["paper", "claim (our words)", "measured", "verdict"],
                                        [[f"Fig. {c['fig']}", c["text"], c["numbers"] or "–",
-                                         f"**{c['verdict']}**"] for c in claims]), "**Numbers**", "", text]
+                                         f"**{c['verdict']}**"] for c in claims])]
+    # what the workflow's config says differs from the paper for this group (samples that
+    # cannot be made, choices the paper leaves open): next to the verdicts it qualifies
+    if g.get("notes"):
+        out += ["", "**What differs from the paper, and what was investigated**", ""]
+        out += [f"- {n}" for n in g["notes"]]
+    out += ["", "**Numbers**", "", text]
     timing = []
     for s in samples:
         sec = sample_seconds(runs_dir, s)

@@ -119,11 +119,18 @@ groups:
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
          runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true}
-  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e090], plots: [e-logp, e-logsv, k0-sv]}
+  "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e090], plots: [e-logp, e-logsv, k0-sv],
+         notes: ["The looser sample of the paper (real e 1.51, DEM 0.944 through the factor 1.6) cannot be made at paper size: compaction at 100 kPa with mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.903 / 0.896 / 0.879 / 0.895 / 0.890 (measured); the looser sample is the preset's compaction, e0 0.90 (real 1.44).",
+                 "The looser sample's e-log p' curve falls from the first load step (no knee within the loading: no apparent p'c), so the OCR comparison has no number for it and counts as not reproduced."]}
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
-         runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea]}
+         runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea],
+         notes: ["The paper does not state the three confining pressures; ours are 100, 200 and 400 kPa.",
+                 "e = 0.71 cannot be made at 400 kPa: compaction with mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.694 / 0.688 / 0.686 / 0.682 / 0.695 (measured; the soft fine contacts close the packing whatever the compaction friction), so the 400 kPa sample has e = 0.694.",
+                 "These drained runs (and those of Figs. 7-14) have the axial rate of the target I at p0; the decks now make it follow the current p' (decks/README.md), which the runs here predate."]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],
          runs: [und_e069_p100, und_e069_p300, und_p510, und_e082_p100],
-         plots: [q-p, q-ea]}
+         plots: [q-p, q-ea],
+         notes: ["Compaction at p0 gives e = 0.903 at 100 kPa and 0.694 at 400 kPa with mu_comp 0.4, and a larger mu_comp does not loosen the packing at 400 kPa (Fig. 16), so e = 0.69 cannot be made at 510 kPa (the 510 kPa sample is the preset's compaction, e = 0.664) nor 0.82 at 300 and 510 kPa: the looser series has its 100 kPa run only.",
+                 "The three e = 0.66-0.69 runs end at M = 1.426-1.457 (spread 2 %); the looser e = 0.82 run at 1.580 makes the spread 10.4 %, just above the 10 % of the claim. At 20 % the 510 kPa run's q/p' still rises (1.17 / 1.34 / 1.43 at 10 / 15 / 20 %): not every run has reached its end state."]}
   "19": {title: "Figs. 19-20: cyclic undrained, 0.2, 0.5 and 1 %, 50 cycles", figures: [19, 20],
          runs: [cyc_a002, cyc_a005, cyc_a010], plots: [cyclic-q-p, cyclic-q-ea, du-n]}
