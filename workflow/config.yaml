@@ -114,11 +114,13 @@ groups:
   "5":  {title: "Fig. 5: fine share of the contacts vs overlapping pairs", figures: [5],
          samples: [ov0500, ov1000, ov1500, ov2000], runs: [], plots: []}
   "7":  {title: "Figs. 7-9: all coarse, all fine and mixture, drained 100 kPa to 20 %", figures: [7, 8, 9],
-         runs: [drained_coarse, drained_fine, drained_mixture], plots: [q-ea, ev-ea, zm-ea, a-ea]}
+         runs: [drained_coarse, drained_fine, drained_mixture], plots: [q-ea, ev-ea, zm-ea, a-ea],
+         notes: ["The fine share: with the generation solid fraction 0.30 of these samples, 2000 overlapping pairs (the most that can be placed) give 80 %. At fraction 0.40, 2000 pairs give 74.5 % and 69.4 % (two seeds, paper size, measured: validation/fine_share.md), the paper's 71 % within the seed scatter of 5 points; these runs were not repeated at fraction 0.40."]}
   "10": {title: "Figs. 10-11: adhesion F0 and D0", figures: [10, 11],
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
-         runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true}
+         runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true,
+         notes: ["These runs have the axial rate of the target I at p0: the measured I reaches 1.4e-3 at 50 % (true rate twice the engineering rate). The drained deck now follows the target I at the current p' (decks/README.md); the runs predate it and were not repeated."]}
   "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e090], plots: [e-logp, e-logsv, k0-sv],
          notes: ["The looser sample of the paper (real e 1.51, DEM 0.944 through the factor 1.6) cannot be made at paper size: compaction at 100 kPa with mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.903 / 0.896 / 0.879 / 0.895 / 0.890 (measured); the looser sample is the preset's compaction, e0 0.90 (real 1.44).",
                  "The looser sample's e-log p' curve falls from the first load step (no knee within the loading: no apparent p'c), so the OCR comparison has no number for it and counts as not reproduced."]}
