@@ -1,6 +1,7 @@
 """Runs without surprises, on the quick preset: samples reused and never replaced,
 unknown options refused, signals that stop the run cleanly, resume, no plugin warnings."""
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -229,8 +230,10 @@ def test_signal_to_the_started_process_stops_the_run(runs, nprocs):
     a, b = thermo(runs / ref / "thermo.txt"), thermo(rundir / "thermo.txt")
     # the same rows as the uninterrupted run; its end is where the strain-halted legs stop,
     # which round-off (another rank count, a restart) may move by a step
+    # leg's end; oedometer: legs that end on a stress, p' = oedo_max and sigma_v = p0, which the
+    # round-off moves by more steps than a strain: 30 of 9680 seen) may move with the round-off
     end_a, end_b = a["step"][-1], b["step"][-1]
-    assert abs(end_a - end_b) <= 10, (end_a, end_b)
+    assert abs(end_a - end_b) <= (10 if deck != "oedometer" else 0.01 * end_a), (end_a, end_b)
     common = min(end_a, end_b)
     assert np.array_equal(a["step"][a["step"] < common], b["step"][b["step"] < common])
     log = read_thermo(rundir / "log.lammps")
@@ -327,10 +330,10 @@ def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cel
     new run command, computes the forces anew at its set-up, after fix deform changed the box
     at the end of the checkpoint step, so it equals the uninterrupted run split into two runs
     there (test_periodic_resume_is_the_run_split_at_the_checkpoint), not the single run.
-    Further on that round-off grows chaotically and only the path is compared: the drained
-    test's axial strain is prescribed by the time and follows it in every row (a resumed
-    periodic cell that counted the strain before the checkpoint twice jumped from eps_a 0.0107
-    to 0.0214 at the first row), and each test ends where it should."""
+    Further on that round-off grows chaotically and only the path is compared: each test ends
+    where it should (the axial strain follows the current p' in every deck, so it is compared
+    like the other columns: a resumed periodic cell that counted the strain before the
+    checkpoint twice jumped from eps_a 0.0107 to 0.0214 at the first row)."""
     opts, ckpt = RESUMED[deck]
     runs = tmp_path / "runs"
     kw = dict(opts, cell=cell, damping=0)
@@ -341,10 +344,11 @@ def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cel
     text = (runs / "resumed" / "thermo.txt").read_text().splitlines()
     assert sum(ln.startswith("#") for ln in text) == 1
     a, b = thermo(runs / "whole" / "thermo.txt"), thermo(runs / "resumed" / "thermo.txt")
-    # the same rows; the end of a test halted by a condition (undrained: ea_max, cyclic: a
-    # leg's end) may move by a step with the round-off
+    # the same rows; the end of a test halted by a condition (drained, undrained: ea_max,
+    # cyclic: a leg's end; oedometer: legs that end on a stress, p' = oedo_max and sigma_v = p0, which the
+    # round-off moves by more steps than a strain: 30 of 9680 seen) may move with the round-off
     end_a, end_b = a["step"][-1], b["step"][-1]
-    assert abs(end_a - end_b) <= 10, (end_a, end_b)
+    assert abs(end_a - end_b) <= (10 if deck != "oedometer" else 0.01 * end_a), (end_a, end_b)
     n = int(np.sum(a["step"] < min(end_a, end_b)))
     assert np.array_equal(a["step"][:n], b["step"][:n]), "rows lost or duplicated"
     assert np.unique(b["step"]).size == b["step"].size
@@ -359,7 +363,6 @@ def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cel
         worst = np.abs(x - y)[window].max()
         assert worst <= tol, f"{c}: {worst:.3g} off within 300 steps of the resume (tolerance {tol:.3g})"
     if deck == "triaxial_drained":
-        assert np.allclose(b["ea"][:n], a["ea"][:n], rtol=0, atol=1e-12)
         assert b["ea"][-1] == pytest.approx(opts["ea_max"], abs=1e-5)     # to a step
     elif deck == "triaxial_undrained":
         assert b["ea"][-1] == pytest.approx(opts["ea_max"], abs=1e-5)
@@ -404,10 +407,12 @@ def test_periodic_resume_is_the_run_split_at_the_checkpoint(tmp_path):
     decks = tmp_path / "decks"
     shutil.copytree(DECKS, decks)
     deck = decks / "triaxial_undrained.in"
-    one_run = "include ${deckdir}/common/lab_output.in\nrun ${nsteps_max} upto\n"
-    assert one_run in deck.read_text()
-    deck.write_text(deck.read_text().replace(one_run, one_run.replace(
-        "run ${nsteps_max}", "run 2000 upto\nvariable lz_run equal $(lz:%.17g)\nrun ${nsteps_max}")))
+    # the undrained test is one leg (common/legs.in): its run split at step 2000
+    legs = decks / "common" / "legs.in"
+    one_run = "run ${nsteps_max} upto\n"
+    assert legs.read_text().count(one_run) == 1 and re.search(r"variable leg_last\s+equal 0\n", deck.read_text())
+    legs.write_text(legs.read_text().replace(
+        one_run, "run 2000 upto\nvariable lz_run equal $(lz:%.17g)\n" + one_run))
     runs = tmp_path / "runs"
     kw = dict(RESUMED["triaxial_undrained"][0], cell="periodic", damping=0)
     run_deck("triaxial_undrained", runs, name="whole", **kw)
