@@ -120,7 +120,7 @@ groups:
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
          runs: [mur_037, mur_005], plots: [q-ea, a-ea], network: true,
-         notes: ["These runs have the axial rate of the target I at p0: the measured I reaches 1.4e-3 at 50 % (true rate twice the engineering rate). The drained deck now follows the target I at the current p' (decks/README.md); the runs predate it and were not repeated."]}
+         notes: ["Run again at commit 6a32eb4 (2026-12-15 21:40-21:52 UTC), where the drained deck's axial rate follows the target I at the current p' (decks/README.md): the measured I is at most 1.0e-3 through both runs (292 953 and 320 096 steps to 50 %). The earlier runs at commit b71920c, whose rate was fixed from p0, reached I = 1.4e-3 and gave the same verdicts (q up to 46 % apart below 25 %; A_fine 0.066 vs A 0.078 at 50 %)."]}
   "15": {title: "Fig. 15: oedometer", figures: [15], runs: [oedo_e066, oedo_e090], plots: [e-logp, e-logsv, k0-sv],
          notes: ["The looser sample of the paper (real e 1.51, DEM 0.944 through the factor 1.6) cannot be made at paper size: compaction at 100 kPa with mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.903 / 0.896 / 0.879 / 0.895 / 0.890 (measured); the looser sample is the preset's compaction, e0 0.90 (real 1.44).",
                  "The looser sample's e-log p' curve falls from the first load step (no knee within the loading: no apparent p'c), so the OCR comparison has no number for it and counts as not reproduced."]}
@@ -128,7 +128,7 @@ groups:
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea],
          notes: ["The paper does not state the three confining pressures; ours are 100, 200 and 400 kPa.",
                  "e = 0.71 cannot be made at 400 kPa: compaction with mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.694 / 0.688 / 0.686 / 0.682 / 0.695 (measured; the soft fine contacts close the packing whatever the compaction friction), so the 400 kPa sample has e = 0.694.",
-                 "These drained runs (and those of Figs. 7-14) have the axial rate of the target I at p0; the decks now make it follow the current p' (decks/README.md), which the runs here predate."]}
+                 "These drained runs (and those of Figs. 7-11) have the axial rate of the target I at p0; the decks now make it follow the current p' (decks/README.md), which the runs here predate."]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],
          runs: [und_e069_p100, und_e069_p300, und_p510, und_e082_p100],
          plots: [q-p, q-ea],
