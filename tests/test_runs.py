@@ -230,10 +230,8 @@ def test_signal_to_the_started_process_stops_the_run(runs, nprocs):
     a, b = thermo(runs / ref / "thermo.txt"), thermo(rundir / "thermo.txt")
     # the same rows as the uninterrupted run; its end is where the strain-halted legs stop,
     # which round-off (another rank count, a restart) may move by a step
-    # leg's end; oedometer: legs that end on a stress, p' = oedo_max and sigma_v = p0, which the
-    # round-off moves by more steps than a strain: 30 of 9680 seen) may move with the round-off
     end_a, end_b = a["step"][-1], b["step"][-1]
-    assert abs(end_a - end_b) <= (10 if deck != "oedometer" else 0.01 * end_a), (end_a, end_b)
+    assert abs(end_a - end_b) <= 10, (end_a, end_b)
     common = min(end_a, end_b)
     assert np.array_equal(a["step"][a["step"] < common], b["step"][b["step"] < common])
     log = read_thermo(rundir / "log.lammps")
