@@ -342,9 +342,10 @@ def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cel
     text = (runs / "resumed" / "thermo.txt").read_text().splitlines()
     assert sum(ln.startswith("#") for ln in text) == 1
     a, b = thermo(runs / "whole" / "thermo.txt"), thermo(runs / "resumed" / "thermo.txt")
-    # the same rows; the end of a test halted by a condition (drained, undrained: ea_max,
-    # cyclic: a leg's end; oedometer: legs that end on a stress, p' = oedo_max and sigma_v = p0, which the
-    # round-off moves by more steps than a strain: 30 of 9680 seen) may move with the round-off
+    # the same rows; the end of a test halted by a condition (drained, undrained: ea_max;
+    # cyclic: a leg's end; oedometer: legs that end on a stress, p' = oedo_max and sigma_v =
+    # p0, which the round-off moves by more steps than a strain: 30 of 9680 seen) may move
+    # with the round-off
     end_a, end_b = a["step"][-1], b["step"][-1]
     assert abs(end_a - end_b) <= (10 if deck != "oedometer" else 0.01 * end_a), (end_a, end_b)
     n = int(np.sum(a["step"] < min(end_a, end_b)))
