@@ -320,6 +320,13 @@ def main(argv=None) -> int:
     print(f"max |dq|/p0 = {r['dq_over_p0'].max():.3f} (mean {r['dq_over_p0'].mean():.3f}, "
           f"at eps_a = {r['grid'][-1]:.4f}: {r['dq_over_p0'][-1]:.3f}), "
           f"max |d eps_v| = {r['dev'].max():.4f}")
+    # the wall cell's q overshoots in the first few 0.1 % of strain at large N: the branch
+    # beyond eps_a = 0.5 % separately, and the sign of the gap (walls minus periodic)
+    late = r["grid"] > 0.005
+    signed = (r["q_walls"] - r["q_periodic"]) / r["p0"]
+    print(f"beyond eps_a = 0.005: max |dq|/p0 = {r['dq_over_p0'][late].max():.3f} "
+          f"(mean {r['dq_over_p0'][late].mean():.3f}); mean (q walls - q periodic)/p0 = "
+          f"{signed.mean():+.3f} ({signed[late].mean():+.3f} beyond 0.005)")
     ic = interior_curve(runs / "drained_walls", 0.5 * r["d50"])
     qp = np.interp(ic["ea"], r["periodic"]["ea"], r["periodic"]["q"])
     print("wall cell at 0.5 d50 from the walls (dump frames) vs the periodic cell:")
