@@ -142,3 +142,36 @@ def test_slow_wall_servo_gives_a_uniform_sample(tmp_path):
     # against 0.554)
     drop = {k: v["profile"][0] - v["profile"][2] for k, v in (("fast", fast), ("slow", slow))}
     assert drop["fast"] > 0.05 and drop["slow"] < drop["fast"] - 0.025
+
+
+
+@pytest.mark.slow
+def test_walls_and_periodic_prepared_alike(tmp_path):
+    """Point 3's comparison (bench/CELLS.md, "Walls and periodic on a uniform sample") at the
+    smallest size: a uniform wall sample (servo_vmax 0.1) against a sample prepared by the same
+    procedure in the periodic cell (prepare_periodic, compaction max/rate 2 1/s), drained to 3 %.
+    Measured 2026-12-15 at N = 400: mean |dq| 0.038 p0, max 0.083 p0, max |d eps_v| 0.0048, the
+    wall cell the lower at 3 % (74 against 81 kPa). At this size the wall effect is still large
+    (d50/L = 0.16): the tolerances here are this size's, not the stated tolerance of CELLS.md
+    (|dq| <= 0.05 p0, |d eps_v| <= 0.003); the size effect is measured in CELLS.md (N = 1600
+    to 25 600, several seeds), too slow for the suite."""
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    r = cells_compare.compare(runs, "quick", {"servo_vmax": "0.1", "comp_max": "80"},
+                              prepare_periodic="2")
+    p0 = r["p0"]
+    # the periodic cell sheared its own sample, prepared to p0 in that cell (not the copy)
+    periodic = cells_compare.json.loads((runs / "drained_periodic" / "summary.json").read_text())
+    assert periodic["sample"].endswith("cells_quick_periodic_p100kPa.restart")
+    assert r["periodic"]["p"][0] == pytest.approx(p0, rel=0.03)
+    assert r["walls"]["p"][0] == pytest.approx(p0, rel=0.03)
+    # the wall cell's e includes the gap against its flat walls (measured 1.079 against 0.937)
+    e_walls, e_periodic = r["e0"]
+    assert 0.05 < e_walls - e_periodic < 0.3
+    assert len(r["grid"]) >= 10
+    assert r["q_walls"][-1] > 0.3 * p0 and r["q_periodic"][-1] > 0.3 * p0
+    # the two cells agree far better than on the copy of a wall sample compacted at 1 m/s
+    # (test_walls_and_periodic_on_the_same_sample: mean 0.22 p0, max 0.35 p0 at this size)
+    assert r["dq_over_p0"].mean() < 0.08
+    assert r["dq_over_p0"].max() < 0.15
+    assert r["dev"].max() < 0.008
