@@ -7,6 +7,7 @@ Writes bench/decks.md, which run_bench.py includes in bench/RESULTS.md.
 from __future__ import annotations
 
 import datetime as _dt
+import json
 import math
 import re
 import subprocess
@@ -178,11 +179,12 @@ def projection(step_s: float, prep_s: float, prep_e_s: float) -> list[str]:
 # ------------------------------------------------------------------------------------------
 
 def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime, load0: str,
-          load1: str, logdir: Path | None, campaign_note: str = "", proj=None) -> None:
+          load1: str, logdir: Path | None, campaign_note: str = "", proj=None,
+          at: str | None = None) -> None:
     L = ["## Time to solution of the decks\n"]
     if measured:
         L.append(f"Measured by `bench/run_bench.py --decks` on {when:%Y-%m-%d %H:%M} UTC, commit "
-                 f"{commit()}, load average {load0} before, {load1} after: each deck run as a "
+                 f"{at or commit()}, load average {load0} before, {load1} after: each deck run as a "
                  "user runs it (`.venv/bin/lmp -in decks/<deck>.in -var preset P`, the lab decks "
                  "on the sample `prepare` made), on 1 and 2 ranks. Loop time: LAMMPS' loop "
                  "times of all the deck's runs added; wall: the whole process; µs per atom-step: "
@@ -210,6 +212,22 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
                 f"no: at step {c['last_step']} of {c['planned']}" if c["planned"] else "no")
             L.append(f"| {c['name']} | {state} | {c['runs']} | {c['steps']} | {c['loop']:.0f} | "
                      f"{wall} | {ms} | {cms} | {c['mtime']:%H:%M} |")
+        L.append("")
+    paper = {r["label"]: r for r in measured if r["preset"] == "paper" and r["ranks"] == 1}
+    keys = ("drained to 20 %, I = 1e-3", "prepare, target_e 0.71", "prepare")
+    if all(k in paper for k in keys):
+        dr, pe, pp = (paper[k] for k in keys)
+        step_s = dr["loop"] / dr["steps"]
+        L.append(f"**Projection for each figure group from the decks measured above** "
+                 f"(workflow/config.yaml; 1 rank, one job after the other): steps from the "
+                 f"strain paths at the strain rate of p0 (as in the campaign projection below) × "
+                 f"{step_s * 1e3:.2f} ms per step (the paper-size drained test at I = 1e-3), "
+                 f"plus {pe['loop'] / 60:.1f} min per sample prepared with target_e or "
+                 f"{pp['loop'] / 60:.1f} min without, loop times. Two 1-rank jobs at a time on "
+                 "2 cores take about half the total.\n")
+        L += ["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
+              "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
+        L += projection(step_s, pp["loop"], pe["loop"])
         L.append("")
     if proj:
         dr, pe, pp = (campaign_log(Path(x)) for x in proj)
@@ -247,7 +265,20 @@ def main_decks(args, log=print) -> None:
     """run_bench.py --decks [--decks-paper] [--campaign-logs DIR]"""
     when, load0 = _dt.datetime.utcnow(), loadavg()
     presets = ["quick"] + (["paper"] if args.decks_paper else [])
-    measured = measure(presets, log=log) if not args.campaign_only else []
+    if getattr(args, "decks_raw", None):
+        raw = json.loads(Path(args.decks_raw).read_text())
+        measured, when = raw["measured"], _dt.datetime.fromisoformat(raw["when"])
+        load0, load_end, at = raw["load0"], raw["load1"], raw["commit"]
+    else:
+        at = commit()
+        measured = measure(presets, log=log) if not args.campaign_only else []
+        load_end = loadavg()
+        if measured:
+            raw_path = WORK / f"decks_{when:%Y%m%d_%H%M%S}.json"
+            raw_path.write_text(json.dumps({"when": when.isoformat(), "load0": load0,
+                                            "load1": load_end, "commit": at,
+                                            "measured": measured}, indent=1))
+            log(f"raw numbers: {raw_path}")
     logs = campaign(args.campaign_logs) if args.campaign_logs else []
     out = HERE / "decks.md"
     if args.campaign_only and out.exists():
@@ -260,8 +291,8 @@ def main_decks(args, log=print) -> None:
         new = out.read_text().replace("## Time to solution of the decks\n\n", "", 1)
         out.write_text(keep.rstrip() + "\n\n" + new)
     else:
-        write(measured, logs, out, when, load0, loadavg(), args.campaign_logs,
-              args.campaign_note or "", args.projection)
+        write(measured, logs, out, when, load0, load_end, args.campaign_logs,
+              args.campaign_note or "", args.projection, at)
     notes = HERE / "decks_notes.md"
     if notes.exists():
         out.write_text(out.read_text().rstrip() + "\n\n" + notes.read_text())

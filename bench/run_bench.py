@@ -618,6 +618,9 @@ def main(argv=None) -> None:
                     help="with --decks: the paper-size decks too (prepare with and without "
                          "target_e, drained at I = 1e-3 and 1e-4, one cyclic cycle) on 1 and 2 "
                          "ranks: many hours")
+    ap.add_argument("--decks-raw", type=Path, metavar="JSON",
+                    help="with --decks: run nothing, write bench/decks.md from the raw numbers "
+                         "of an earlier --decks run (bench/_packings/decks/decks_<time>.json)")
     ap.add_argument("--no-decks", action="store_true", help="full run without the deck times")
     ap.add_argument("--campaign-logs", type=Path, metavar="DIR",
                     help="with --decks: also tabulate the LAMMPS screen outputs DIR/*.out of a "
