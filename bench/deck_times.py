@@ -19,6 +19,8 @@ ROOT = HERE.parent
 DECKS = ROOT / "decks"
 WORK = HERE / "_packings" / "decks"
 CONFIG = ROOT / "workflow" / "config.yaml"
+# the newest paper-size deck times (written by --decks --decks-paper, kept by the other runs)
+PAPER_RAW = HERE / "decks_paper.json"
 
 from lmp import run_lammps  # noqa: E402
 
@@ -178,26 +180,42 @@ def projection(step_s: float, prep_s: float, prep_e_s: float) -> list[str]:
 
 # ------------------------------------------------------------------------------------------
 
+def _deck_table(rows: list[dict], when: _dt.datetime, at: str, load0: str, load1: str,
+                what: str = "") -> list[str]:
+    """Markdown: the sentence that says when and how, then one row per deck run."""
+    L = [f"Measured by `bench/run_bench.py --decks{what}` on {when:%Y-%m-%d %H:%M} UTC, commit "
+         f"{at}, load average {load0} before, {load1} after: each deck run as a "
+         "user runs it (`.venv/bin/lmp -in decks/<deck>.in -var preset P`, the lab decks "
+         "on the sample `prepare` made), on 1 and 2 ranks. Loop time: LAMMPS' loop "
+         "times of all the deck's runs added; wall: the whole process; µs per atom-step: "
+         "loop time × ranks / (steps × spheres).\n",
+         "| preset | deck | ranks | steps | loop (s) | wall (s) | µs per atom-step | "
+         "2 ranks: speedup (wall) |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        one = next((x for x in rows if x["preset"] == r["preset"] and x["label"] == r["label"]
+                    and x["ranks"] == 1), None)
+        sp = f"{one['wall'] / r['wall']:.2f}" if r["ranks"] == 2 and one else "–"
+        L.append(f"| {r['preset']} | {r['label']} | {r['ranks']} | {r['steps']} | "
+                 f"{r['loop']:.1f} | {r['wall']:.1f} | {r['us_atom_step']:.3f} | {sp} |")
+    return L + [""]
+
+
 def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime, load0: str,
           load1: str, logdir: Path | None, campaign_note: str = "", proj=None,
-          at: str | None = None) -> None:
+          at: str | None = None, kept: dict | None = None) -> None:
+    """bench/decks.md. kept: the raw numbers of an earlier paper-size measurement
+    (PAPER_RAW), shown in a table of their own when this run did not measure the paper decks."""
     L = ["## Time to solution of the decks\n"]
     if measured:
-        L.append(f"Measured by `bench/run_bench.py --decks` on {when:%Y-%m-%d %H:%M} UTC, commit "
-                 f"{at or commit()}, load average {load0} before, {load1} after: each deck run as a "
-                 "user runs it (`.venv/bin/lmp -in decks/<deck>.in -var preset P`, the lab decks "
-                 "on the sample `prepare` made), on 1 and 2 ranks. Loop time: LAMMPS' loop "
-                 "times of all the deck's runs added; wall: the whole process; µs per atom-step: "
-                 "loop time × ranks / (steps × spheres).\n")
-        L += ["| preset | deck | ranks | steps | loop (s) | wall (s) | µs per atom-step | "
-              "2 ranks: speedup (wall) |", "|---|---|---|---|---|---|---|---|"]
-        for r in measured:
-            one = next((x for x in measured if x["preset"] == r["preset"] and x["label"] == r["label"]
-                        and x["ranks"] == 1), None)
-            sp = f"{one['wall'] / r['wall']:.2f}" if r["ranks"] == 2 and one else "–"
-            L.append(f"| {r['preset']} | {r['label']} | {r['ranks']} | {r['steps']} | "
-                     f"{r['loop']:.1f} | {r['wall']:.1f} | {r['us_atom_step']:.3f} | {sp} |")
-        L.append("")
+        paper_too = " --decks-paper" if any(r["preset"] == "paper" for r in measured) else ""
+        L += _deck_table(measured, when, at or commit(), load0, load1, paper_too)
+    if kept and not any(r["preset"] == "paper" for r in measured):
+        L.append(f"**Paper size**, from `{PAPER_RAW.relative_to(ROOT)}` (not measured again "
+                 "by this run):\n")
+        L += _deck_table([r for r in kept["measured"] if r["preset"] == "paper"],
+                         _dt.datetime.fromisoformat(kept["when"]), kept["commit"],
+                         kept["load0"], kept["load1"], " --decks-paper")
+        measured = measured + kept["measured"]
     if logs:
         L.append(f"**Paper size, measured in a campaign** (its LAMMPS screen output, "
                  f"`{logdir}/*.out`, read on {when:%Y-%m-%d %H:%M} UTC; load average then "
@@ -274,11 +292,15 @@ def main_decks(args, log=print) -> None:
         measured = measure(presets, log=log) if not args.campaign_only else []
         load_end = loadavg()
         if measured:
+            raw = json.dumps({"when": when.isoformat(), "load0": load0, "load1": load_end,
+                              "commit": at, "measured": measured}, indent=1)
+            WORK.mkdir(parents=True, exist_ok=True)
             raw_path = WORK / f"decks_{when:%Y%m%d_%H%M%S}.json"
-            raw_path.write_text(json.dumps({"when": when.isoformat(), "load0": load0,
-                                            "load1": load_end, "commit": at,
-                                            "measured": measured}, indent=1))
+            raw_path.write_text(raw)
+            if any(r["preset"] == "paper" for r in measured):
+                PAPER_RAW.write_text(raw + "\n")
             log(f"raw numbers: {raw_path}")
+    kept = json.loads(PAPER_RAW.read_text()) if PAPER_RAW.exists() else None
     logs = campaign(args.campaign_logs) if args.campaign_logs else []
     out = HERE / "decks.md"
     if args.campaign_only and out.exists():
@@ -292,7 +314,7 @@ def main_decks(args, log=print) -> None:
         out.write_text(keep.rstrip() + "\n\n" + new)
     else:
         write(measured, logs, out, when, load0, load_end, args.campaign_logs,
-              args.campaign_note or "", args.projection, at)
+              args.campaign_note or "", args.projection, at, kept)
     notes = HERE / "decks_notes.md"
     if notes.exists():
         out.write_text(out.read_text().rstrip() + "\n\n" + notes.read_text())

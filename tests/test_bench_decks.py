@@ -70,6 +70,7 @@ def test_decks_raw_round_trip_runs_nothing(tmp_path, monkeypatch):
     raw.write_text(json.dumps({"when": "2026-12-15T22:34:04", "load0": "1 1 1", "load1": "2 2 2",
                                "commit": "abc1234", "measured": _measured(1.18, 108.0, 782.0)}))
     monkeypatch.setattr(deck_times, "HERE", tmp_path)
+    monkeypatch.setattr(deck_times, "PAPER_RAW", tmp_path / "none.json")
     monkeypatch.setattr(deck_times, "measure", lambda *a, **k: pytest.fail("ran the decks"))
     args = argparse.Namespace(decks_raw=raw, decks_paper=True, campaign_only=False,
                               campaign_logs=None, campaign_note="", projection=None)
@@ -77,3 +78,24 @@ def test_decks_raw_round_trip_runs_nothing(tmp_path, monkeypatch):
     text = (tmp_path / "decks.md").read_text()
     assert "2026-12-15 22:34 UTC, commit abc1234" in text
     assert "1.18 ms per step" in text and "13.0 min per sample prepared with target_e" in text
+
+
+def test_a_run_without_the_paper_decks_keeps_their_table(tmp_path, monkeypatch):
+    """make bench's quick deck times must not erase the paper-size rows (hours to measure)."""
+    kept = tmp_path / "decks_paper.json"
+    kept.write_text(json.dumps({"when": "2026-12-15T22:34:04", "load0": "1 1 1", "load1": "2 2 2",
+                                "commit": "abc1234", "measured": _measured(1.18, 108.0, 782.0)}))
+    quick = [dict(r, preset="quick", label=f"quick {i}") for i, r in enumerate(_measured(1, 1, 1))]
+    monkeypatch.setattr(deck_times, "HERE", tmp_path)
+    monkeypatch.setattr(deck_times, "ROOT", tmp_path)
+    monkeypatch.setattr(deck_times, "WORK", tmp_path / "work")
+    monkeypatch.setattr(deck_times, "PAPER_RAW", kept)
+    monkeypatch.setattr(deck_times, "measure", lambda *a, **k: quick)
+    args = argparse.Namespace(decks_raw=None, decks_paper=False, campaign_only=False,
+                              campaign_logs=None, campaign_note="", projection=None)
+    deck_times.main_decks(args, log=lambda *_: None)
+    text = (tmp_path / "decks.md").read_text()
+    assert "| quick | quick 0 |" in text
+    assert "| paper | drained to 20 %, I = 1e-3 | 1 | 100000 | 118.0 |" in text
+    assert "commit abc1234" in text and "1.18 ms per step" in text
+    assert json.loads(kept.read_text())["commit"] == "abc1234"    # not overwritten
