@@ -104,6 +104,44 @@ def test_drained_keeps_sigma3(runs):
     assert t["q"][k + int(np.argmin(after))] < 0.5 * t["q"][k]
 
 
+def _start(t, p0=1e5):
+    """The first rows of a shear: the largest fall of q below its running maximum before
+    eps_a = 0.5 % (an overshoot), the peak sigma_zz rise before 0.2 % and q there, in p0."""
+    early, start = t["ea"] < 0.005, t["ea"] < 0.002
+    q = t["q"][early] / p0
+    fall = (np.maximum.accumulate(q) - q).max()
+    return fall, (t["szz"][start].max() - t["szz"][0]) / p0, np.interp(0.002, t["ea"], t["q"]) / p0
+
+
+def test_ramp_removes_the_start_overshoot(runs):
+    """Wall cell, drained, ramp 0 (the full rate at once) against the default ramp
+    (common/legs.in). Without it the axial walls hit the sample at rest with v = erate L/2:
+    sigma_zz jumps by the impact stress of an elastic medium, rho_b c v, with c = sqrt(M/rho_b)
+    and M = Z_m phi E_c/4 (the Voigt estimate for linear contacts with k_t = k_n; measured
+    1.35 and 1.19 times it at N = 400 and 1600), then q falls back (0.17 p0 at N = 400); with
+    the ramp q rises from zero without falling back (measured fall 0.018 p0) and stays below
+    the q it reaches at 0.2 %."""
+    out = {}
+    for ramp in ("0", "4"):
+        name = f"drained_ramp{ramp}"
+        proc = run_deck("triaxial_drained", runs, name=name, ramp=ramp, ea_max=0.006)
+        t = thermo(runs / name / "thermo.txt")
+        rate = float(proc.stdout.split(" 1/s (I = ")[0].rsplit("strain rate ", 1)[1])
+        out[ramp] = t, rate
+    (t0, rate), (t4, _) = out["0"], out["4"]
+    e0, zm = t0["e"][0], t0["zm"][0]
+    rho_b = 2710 / (1 + e0)
+    c = np.sqrt(zm / (1 + e0) * 370e6 / 4 / rho_b)
+    impact = rho_b * c * rate * np.cbrt(t0["volume"][0]) / 2 / 1e5
+    fall0, jump0, q0 = _start(t0)
+    fall4, jump4, q4 = _start(t4)
+    assert 0.7 * impact < jump0 < 2 * impact, (jump0, impact)
+    assert fall0 > 0.08                      # the overshoot without the ramp
+    assert fall4 < 0.04                      # none with it
+    assert abs(t4["q"][1]) < 0.03e5          # the first row: the walls barely moved
+    assert (t4["q"][t4["ea"] < 0.002].max() / 1e5) < q4 + 0.02
+
+
 def test_drained_dumps_give_the_cell_quantities(runs, tmp_path):
     """The post-processed dumps of a wall-cell run: a thermo row (with the cell volume) at
     every frame, so e, eps_a, eps_v of every frame are the cell's; the Love-Weber stress of the

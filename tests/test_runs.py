@@ -376,6 +376,31 @@ def test_resumed_run_gives_the_rows_of_the_uninterrupted_run(tmp_path, deck, cel
         assert (runs / "resumed" / "reversal.in").exists()
 
 
+def test_resume_mid_ramp_continues_the_ramp(tmp_path):
+    """Wall cell, drained: killed after a checkpoint inside the first leg's ramp of the axial
+    rate (common/legs.in, -var ramp; its start step from legs.txt), the resumed run writes the
+    rows of the uninterrupted one to the printed digits for 300 steps, the ramp's end
+    included. (A resume that started the ramp again at the checkpoint would leave the walls
+    still there: its strain rate at the first rows after step 100 would be 0 instead of about
+    half the leg's.)"""
+    runs = tmp_path / "runs"
+    kw = dict(ea_max=0.006, ckpt_every=100, ramp=8, damping=0)
+    run_deck("triaxial_drained", runs, name="whole", **kw)
+    steps = int((runs / "whole" / "ramp.in").read_text().split()[-1])
+    assert steps > 200                       # the checkpoint at step 100 is inside the ramp
+    killed_after(runs / "whole", runs / "resumed", 100)
+    proc = run_deck("triaxial_drained", runs, name="resumed", resume="yes", **kw)
+    assert "(step 100)" in proc.stdout
+    a, b = thermo(runs / "whole" / "thermo.txt"), thermo(runs / "resumed" / "thermo.txt")
+    n = min(len(a["step"]), len(b["step"])) - 1
+    assert np.array_equal(a["step"][:n], b["step"][:n])
+    window = a["step"][:n] <= 100 + 300
+    assert (a["step"][:n][window] > steps).any() and (a["step"][:n][window] > 100).sum() > 3
+    for c in ("ea", "q", "szz", "ev"):
+        size = np.abs(a[c]).max()
+        assert np.abs(a[c][:n] - b[c][:n])[window].max() <= 2e-9 * size + 1e-12, c
+
+
 def test_resume_with_other_options_is_refused(runs):
     """A resume continues the test it was started as: with another option that makes the test
     (here the amplitude, and the thermo rows) it stops with an ERROR naming what changed,

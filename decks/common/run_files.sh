@@ -2,7 +2,8 @@
 # tropdem: output files of a lab run folder.
 #   sh run_files.sh fresh  RUNDIR   remove the outputs of an earlier run of the same name
 #   sh run_files.sh resume RUNDIR   pick the newest complete checkpoint, drop what was written
-#                                   after it, write RUNDIR/resume.in (ckpt, ckpt_step, leg0);
+#                                   after it, write RUNDIR/resume.in (ckpt, ckpt_step, leg0,
+#                                   leg_step_resume: that leg's start step);
 #                                   without
 #                                   a checkpoint (or RUNDIR) change nothing and write nothing
 #   sh run_files.sh finish RUNDIR   thermo.txt: keep the first header line only (a resumed run
@@ -23,7 +24,7 @@ header1() {
 if [ "$mode" = fresh ]; then
   rm -f "$dir"/thermo.txt "$dir"/resume.in "$dir"/summary.json "$dir"/ckpt.*.restart \
         "$dir"/particles.*.dump "$dir"/contacts.*.dump "$dir"/reference.in "$dir"/log.lammps "$dir"/legs.txt \
-        "$dir"/reversal.in "$dir"/hold.in "$dir"/run.key "$dir"/key.in
+        "$dir"/reversal.in "$dir"/hold.in "$dir"/ramp.in "$dir"/run.key "$dir"/key.in
   exit 0
 fi
 if [ "$mode" = finish ]; then
@@ -72,10 +73,11 @@ for f in "$dir"/particles.*.dump "$dir"/contacts.*.dump; do
 done
 # cyclic (wall cell): legs.txt has the start step of each leg; continue the last leg begun by
 # the checkpoint step
-leg0=0
+leg0=0; legstep=0
 if [ -f "$dir/legs.txt" ]; then
   awk -v s="$step" '$1 + 0 <= s + 0' "$dir/legs.txt" > "$dir/legs.txt.tmp" &&
     mv "$dir/legs.txt.tmp" "$dir/legs.txt"
   leg0=$(tail -n 1 "$dir/legs.txt" | awk '{print $2 + 0}')
+  legstep=$(tail -n 1 "$dir/legs.txt" | awk '{print $1 + 0}')
 fi
-printf 'variable ckpt string %s\nvariable ckpt_step equal %s\nvariable leg0 index %s\n' "$best" "$step" "$leg0" > "$dir/resume.in"
+printf 'variable ckpt string %s\nvariable ckpt_step equal %s\nvariable leg0 index %s\nvariable leg_step_resume index %s\n' "$best" "$step" "$leg0" "$legstep" > "$dir/resume.in"
