@@ -402,6 +402,7 @@ def test_cyclic_resume_continues_the_leg_of_the_checkpoint(runs):
     ("cyclic", "cell", "box", "cell"),
     ("triaxial_drained", "phase", "mixed", "phase"),
     ("triaxial_drained", "dtfactor", "0", "dtfactor"),
+    ("cyclic", "ramp", "-1", "ramp"),
     ("prepare", "dtfactor_prep", "-0.2", "dtfactor_prep"),
 ])
 def test_bad_var_stops_early_with_a_message(tmp_path, deck, var, value, words):
