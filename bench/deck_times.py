@@ -178,6 +178,13 @@ def projection(step_s: float, prep_s: float, prep_e_s: float) -> list[str]:
     return rows
 
 
+def projection_table(step_s: float, prep_s: float, prep_e_s: float) -> list[str]:
+    """Markdown: the projection's header, its rows (projection()) and a blank line."""
+    return (["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
+             "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
+            + projection(step_s, prep_s, prep_e_s) + [""])
+
+
 # ------------------------------------------------------------------------------------------
 
 def _deck_table(rows: list[dict], when: _dt.datetime, at: str, load0: str, load1: str,
@@ -243,10 +250,7 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
                  f"plus {pe['loop'] / 60:.1f} min per sample prepared with target_e or "
                  f"{pp['loop'] / 60:.1f} min without, loop times. Two 1-rank jobs at a time on "
                  "2 cores take about half the total.\n")
-        L += ["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
-              "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
-        L += projection(step_s, pp["loop"], pe["loop"])
-        L.append("")
+        L += projection_table(step_s, pp["loop"], pe["loop"])
     if proj:
         dr, pe, pp = (campaign_log(Path(x)) for x in proj)
         step_s = dr["loop"] / dr["steps"]
@@ -261,20 +265,14 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
                  f"{pe['loop'] / 60:.1f} min per sample prepared with target_e (`{pe['name']}`) "
                  f"or {pp['loop'] / 60:.1f} min without (`{pp['name']}`), loop times. Two jobs "
                  "on 2 cores take about half the total, if the machine is otherwise idle.\n")
-        L += ["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
-              "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
-        L += projection(step_s, pp["loop"], pe["loop"])
-        L.append("")
+        L += projection_table(step_s, pp["loop"], pe["loop"])
         if dr["cpu"] > 0 and pe["cpu"] > 0:
             pcpu = pp["cpu"] if pp["cpu"] > 0 else pp["loop"]
             L.append(f"The same with CPU times (loop time × LAMMPS' %CPU: what a job costs on a "
                      f"core of its own, {dr['cpu'] / dr['steps'] * 1e3:.2f} ms per step, "
                      f"{pe['cpu'] / 60:.1f} and {pcpu / 60:.1f} min per sample), i.e. the "
                      "projection for a machine without other work:\n")
-            L += ["| figure group | samples | runs | steps, fast (I = 1e-3) | hours, fast | "
-                  "steps, paper (I = 1e-4) | hours, paper |", "|---|---|---|---|---|---|---|"]
-            L += projection(dr["cpu"] / dr["steps"], pcpu, pe["cpu"])
-            L.append("")
+            L += projection_table(dr["cpu"] / dr["steps"], pcpu, pe["cpu"])
     text = "\n".join(L) + "\n"
     path.write_text(text)
 
