@@ -11,7 +11,10 @@ and Love-Weber stress of a sub-volume, from the dumps) tells whether both cells 
 same bulk state.
 
     .venv/bin/python bench/cells_compare.py [--preset quick] [--runs DIR] [--squeeze]
-        [--prepare-periodic RATE] [-var NAME VALUE ...]
+        [--prepare-periodic RATE] [--jobs 2] [-var NAME VALUE ...]
+
+With --jobs 2 the two cells' preparations, then their tests, run at the same time (one LAMMPS
+process each): the samples are the same as with --jobs 1, since each run is on its own.
 """
 from __future__ import annotations
 
@@ -21,6 +24,7 @@ import json
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -209,12 +213,19 @@ def interior_curve(run: Path, margin: float) -> dict[str, np.ndarray]:
     return {n: np.array([r[j] for r in rows]) for j, n in enumerate(names)}
 
 
+def _both(jobs: int, calls: list) -> None:
+    """Run the (function, *args) calls, `jobs` at a time; the first failure is raised."""
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        for f in [pool.submit(*c) for c in calls]:
+            f.result()
+
+
 def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = None,
-            squeeze: bool = False, prepare_periodic: str | None = None) -> dict:
+            squeeze: bool = False, prepare_periodic: str | None = None, jobs: int = 1) -> dict:
     """Prepare (if needed), convert, run both cells; returns the curves and their differences.
     With prepare_periodic (a max/rate, 1/s), the periodic cell's sample is not a copy of the
     wall sample but prepared by the same procedure in the periodic cell (prepare.in -var cell
-    periodic, that servo_rate in the compaction only)."""
+    periodic, that servo_rate in the compaction only). jobs: LAMMPS runs at a time (1 or 2)."""
     extra = dict(extra or {})
     # the monotonic branch only, to a few % of axial strain
     extra.setdefault("ea_max", "0.03")
@@ -223,8 +234,16 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
     p0 = float(extra.get("p0", "100e3"))
     # the wall sample named here, so that both cells start from it whatever the decks' naming
     sample = f"cells_{preset}_walls_p{p0 / 1e3:g}kPa"
+    preps = []
     if not (runs / "samples" / f"{sample}.restart").exists():
-        deck("prepare", runs, {"preset": preset, "sample": sample, **extra})
+        preps.append((deck, "prepare", runs, {"preset": preset, "sample": sample, **extra}))
+    conv = None
+    if prepare_periodic is not None:
+        conv = f"cells_{preset}_periodic_p{p0 / 1e3:g}kPa"
+        if not (runs / "samples" / f"{conv}.restart").exists():
+            preps.append((deck, "prepare", runs, {"preset": preset, **extra, "cell": "periodic",
+                                                  "sample": conv, "servo_rate": prepare_periodic}))
+    _both(jobs, preps)
     bulk_e = None
     if squeeze:
         samples = runs / "samples"
@@ -232,17 +251,12 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
         bulk_e = interior(next(read_particles(str(samples / f"{sample}.particles.dump"))),
                           next(read_contacts(str(samples / f"{sample}.contacts.dump"))),
                           0.5 * d50)["e"]
-    if prepare_periodic is not None:
-        conv = f"cells_{preset}_periodic_p{p0 / 1e3:g}kPa"
-        if not (runs / "samples" / f"{conv}.restart").exists():
-            deck("prepare", runs, {"preset": preset, **extra, "cell": "periodic", "sample": conv,
-                                   "servo_rate": prepare_periodic})
-    else:
+    if conv is None:
         conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
     base = {"preset": preset, **extra}
-    deck("triaxial_drained", runs, {**base, "sample": sample, "name": "drained_walls"})
-    deck("triaxial_drained", runs, {**base, "cell": "periodic", "sample": conv,
-                                    "name": "drained_periodic"})
+    _both(jobs, [(deck, "triaxial_drained", runs, {**base, "sample": sample, "name": "drained_walls"}),
+                 (deck, "triaxial_drained", runs, {**base, "cell": "periodic", "sample": conv,
+                                                   "name": "drained_periodic"})])
     return analyse(runs, sample, p0)
 
 
@@ -296,12 +310,14 @@ def main(argv=None) -> int:
     ap.add_argument("--prepare-periodic", metavar="RATE",
                     help="prepare the periodic sample in the periodic cell (compaction max/rate RATE, 1/s) "
                          "instead of copying the wall sample")
+    ap.add_argument("--jobs", type=int, choices=(1, 2), default=1,
+                    help="LAMMPS runs at a time: 2 runs the two cells side by side")
     ap.add_argument("-var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
     runs = Path(args.runs)
     runs.mkdir(parents=True, exist_ok=True)
     r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze,
-                prepare_periodic=args.prepare_periodic)
+                prepare_periodic=args.prepare_periodic, jobs=args.jobs)
     print(f"size: d50/L = {r['d50'] / r['L']:.4f} (L = cube root of the wall cell's volume)")
     print(f"e0 walls {r['e0'][0]:.4f} periodic {r['e0'][1]:.4f}")
     for key in ("bulk", "core"):

@@ -61,7 +61,8 @@ def test_interior_void_ratio_and_stress_of_a_lattice():
 def test_walls_and_periodic_on_the_same_sample(tmp_path):
     runs = tmp_path / "runs"
     runs.mkdir()
-    r = cells_compare.compare(runs, "quick")
+    # jobs=2: the two cells' tests side by side (independent processes: the same curves)
+    r = cells_compare.compare(runs, "quick", jobs=2)
     assert len(r["grid"]) >= 10
     assert r["dev"].max() < 0.004
     assert r["dq_over_p0"].max() < 0.5
@@ -82,6 +83,19 @@ def test_walls_and_periodic_on_the_same_sample(tmp_path):
     # both are sheared: q grows along the branch in both cells
     assert r["q_walls"][-1] > 0.1 * r["p0"] and r["q_periodic"][-1] > 0.3 * r["p0"]
     assert np.all(np.isfinite(r["ev_walls"])) and np.all(np.isfinite(r["ev_periodic"]))
+
+
+def test_both_runs_every_call_and_raises_a_failure():
+    """_both (the --jobs runner) runs every call, two at a time, and raises a failing one's error."""
+    done = []
+    cells_compare._both(2, [(done.append, 1), (done.append, 2)])
+    assert sorted(done) == [1, 2]
+
+    def fail(name):
+        raise RuntimeError(f"{name}: exit 2")
+    with pytest.raises(RuntimeError, match="periodic: exit 2"):
+        cells_compare._both(2, [(done.append, 3), (fail, "periodic")])
+    assert 3 in done
 
 
 def test_profile_against_monte_carlo():
