@@ -186,6 +186,49 @@ def test_report_contraction_onset_and_assembly(tmp_path, monkeypatch):
     assert full.index("## Figs. 7-9") < full.index("FIG=levels`)") < full.index("## Figs. 10-11")
 
 
+def test_report_lists_the_changes_after_each_sections_runs(tmp_path, monkeypatch):
+    """assemble: per section, the commits that changed decks/ or pair_styles/src/ (not their
+    *.md) after its runs' commit, counted by git in a repository built here; 'run commit not
+    known' for a section without one or with a commit git does not have."""
+    repo = tmp_path / "repo"
+    (repo / "decks").mkdir(parents=True)
+
+    def commit(path: str, text: str, msg: str) -> str:
+        f = repo / path
+        f.parent.mkdir(parents=True, exist_ok=True)
+        f.write_text(text)
+        git = ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t"]
+        subprocess.run(git + ["add", "-A"], check=True)
+        subprocess.run(git + ["commit", "-q", "-m", msg], check=True)
+        return subprocess.run(git + ["rev-parse", "--short=12", "HEAD"], check=True, text=True,
+                              stdout=subprocess.PIPE).stdout.strip()
+    subprocess.run(["git", "init", "-q", str(repo)], check=True)
+    run_at = commit("decks/a.in", "1", "first")
+    commit("decks/README.md", "doc", "a manual page only")
+    commit("postprocess/x.py", "1", "not watched")
+    c2 = commit("decks/a.in", "2", "deck change")
+    c3 = commit("pair_styles/src/p.cpp", "3", "plugin change")
+    monkeypatch.setattr(report, "ROOT", repo)
+    out = tmp_path / "validation"
+    (out / "sections").mkdir(parents=True)
+    line = "Level `fast` (preset paper, I = 0.001); runs finished 2026-12-15 at commit {}; section written"
+    (out / "sections" / "fig16.md").write_text("## t16\n\n" + line.format(run_at) + "\n\n**reproduced**\n")
+    (out / "sections" / "fig17.md").write_text("## t17\n\n" + line.format(c2) + "\n")
+    (out / "sections" / "fig19.md").write_text("## t19\n\n" + line.format("0123456789ab") + "\n")
+    cfg = dict(CONFIG, levels=dict(CONFIG["levels"], fast=dict(CONFIG["levels"]["fast"], out=str(out))))
+    full = report.assemble(cfg, "fast", out / "REPORT.md")
+    rows = {ln.split(" | ")[0].lstrip("| "): ln.rstrip(" |").split(" | ")[-1]
+            for ln in full.splitlines() if ln.startswith("| ")}
+    g = CONFIG["groups"]
+    assert rows[g["16"]["title"]] == f"2 (newest {c3[:7]})"
+    assert rows[g["17"]["title"]] == f"1 (newest {c3[:7]})"
+    assert rows[g["19"]["title"]] == "run commit not known"
+    assert rows[g["15"]["title"]] == "–"                        # not run
+    listed = [ln for ln in full.splitlines() if ln.startswith(f"- {c3[:7]}") or ln.startswith(f"- {c2[:7]}")]
+    assert [ln.split()[-2:] for ln in listed] == [["plugin", "change"], ["deck", "change"]]
+    assert "manual page only" not in full and "not watched" not in full
+
+
 # ------------------------------------------------------------------ one group end to end (quick)
 @pytest.mark.slow
 def test_quick_cyclic_group_end_to_end(tmp_path):

@@ -10,6 +10,10 @@ computed from those numbers.
 mixture drained test of Fig. 7), q and εv at εa = 5, 10, 20 % and their differences; the
 assembled report has it after its figure group's section.
 
+`assemble` also says, for each section, which commits changed the decks or the plugin's source
+(WATCHED) after the commit its runs were made at: a section is not rewritten until its runs are
+made again, and a reader must know that its numbers predate those changes.
+
 The numbers are read from what the decks wrote (thermo.txt, summary.json, the sample's .json,
 log.lammps) — the quantities are the decks' own (compute contact/phases, fix tropdem/cell);
 this file only picks values at given strains and compares them. Verdicts: `reproduced`,
@@ -547,6 +551,33 @@ def run_commits(paths: list[Path]) -> str:
     return ", ".join(seen) or "–"
 
 
+# what a section's numbers depend on: a change here after its runs makes them out of date
+WATCHED = ("decks", "pair_styles/src")
+PATHSPEC = (*WATCHED, ":(exclude)*.md")        # their manual pages do not change a number
+RUN_COMMITS = re.compile(r"at commit ([0-9a-f]{7,40}(?:, [0-9a-f]{7,40})*);")
+
+
+def short(text: str, n: int = 140) -> str:
+    return text if len(text) <= n else text[:n - 1].rstrip() + "…"
+
+
+def changes_since(body: str) -> list[str] | None:
+    """The commits (short hashes, newest first) that changed WATCHED after any of the run
+    commits a section's provenance line names; None when it names none or git does not know one
+    of them (a shallow clone, a commit never pushed)."""
+    m = RUN_COMMITS.search(body)
+    if m is None:
+        return None
+    seen: list[str] = []
+    for c in m.group(1).split(", "):
+        out = git("rev-list", "--abbrev-commit", f"{c}..HEAD", "--", *PATHSPEC)
+        if out == "unknown":
+            return None
+        seen += [h for h in out.split() if h not in seen]
+    order = git("rev-list", "--abbrev-commit", "HEAD", "--", *PATHSPEC).split()
+    return sorted(seen, key=order.index)
+
+
 def provenance(paths: list[Path]) -> dict:
     stamps = [p.stat().st_mtime for p in paths if p.is_file()]
     fmt = lambda s: dt.datetime.fromtimestamp(s, dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")  # noqa: E731
@@ -624,8 +655,17 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
         parts += ["**Quick level**: the decks' quick preset (400 spheres, D_max/D_min = 4, short "
                   "paths, no calibration): it exercises the workflow and this report; its verdicts "
                   "say nothing about the paper.", ""]
-    parts += ["| figure group | verdicts |", "|---|---|"]
+    parts += [f"| figure group | verdicts | commits changing {' or '.join(f'`{w}/`' for w in WATCHED)} "
+              "(not *.md) since its runs |", "|---|---|---|"]
     bodies = []
+    changed: list[str] = []
+
+    def since(body: str) -> str:
+        c = changes_since(body)
+        if c is None:
+            return "run commit not known"
+        changed.extend(h for h in c if h not in changed)
+        return f"{len(c)}" + (f" (newest {c[0]})" if c else "")
     for key, g in cfg["groups"].items():
         p = secdir / f"fig{key}.md"
         if p.is_file():
@@ -634,10 +674,11 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
             summary = ", ".join(f"{verdicts.count(v)} {v}" for v in (REPRODUCED, NOT_REPRODUCED, NOT_RUN)
                                 if verdicts.count(v))
             bodies.append(body)
+            newer = since(body)
         else:
-            summary = NOT_RUN
+            summary, newer = NOT_RUN, "–"
             bodies.append(f"## {g['title']}\n\nnot run (`make paper LEVEL={level} FIG={key}`)\n")
-        parts.append(f"| {g['title']} | {summary} |")
+        parts.append(f"| {g['title']} | {summary} | {newer} |")
         cmp = cfg.get("compare_levels", {})
         if key == cmp.get("group") and level in (cmp.get("reference"), cmp.get("cheap")):
             p = secdir / "levels.md"
@@ -645,7 +686,13 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
                 f"## {levels_title(cfg)}\n\nnot run (`make paper LEVEL={level} FIG=levels`)\n")
             bodies.append(body)
             there = "not run" not in body
-            parts.append(f"| {levels_title(cfg)} | {'measured' if there else NOT_RUN} |")
+            parts.append(f"| {levels_title(cfg)} | {'measured' if there else NOT_RUN} | "
+                         f"{since(body) if there else '–'} |")
+    if changed:
+        order = git("rev-list", "--abbrev-commit", "HEAD", "--", *PATHSPEC).split()
+        parts += ["", "Commits that changed the decks or the plugin after some section's runs, "
+                  "newest first (those sections' numbers predate them; `git show HASH`):", ""]
+        parts += [f"- {h} {short(git('log', '-1', '--format=%cs %s', h))}" for h in sorted(changed, key=order.index)]
     return "\n".join(parts) + "\n\n" + "\n".join(bodies)
 
 
