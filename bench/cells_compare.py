@@ -11,10 +11,12 @@ and Love-Weber stress of a sub-volume, from the dumps) tells whether both cells 
 same bulk state.
 
     .venv/bin/python bench/cells_compare.py [--preset quick] [--runs DIR] [--squeeze]
-        [--prepare-periodic RATE] [--jobs 2] [-var NAME VALUE ...]
+        [--prepare-periodic RATE] [--jobs 2] [--tag T] [--analyse-only] [-var NAME VALUE ...]
 
 With --jobs 2 the two cells' preparations, then their tests, run at the same time (one LAMMPS
 process each): the samples are the same as with --jobs 1, since each run is on its own.
+--tag T names the tests drained_walls<T> and drained_periodic<T> (other test variables on the
+same samples, e.g. `--tag _I1e-3 -var inertial 1e-3`); --analyse-only reads existing runs.
 """
 from __future__ import annotations
 
@@ -221,7 +223,8 @@ def _both(jobs: int, calls: list) -> None:
 
 
 def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = None,
-            squeeze: bool = False, prepare_periodic: str | None = None, jobs: int = 1) -> dict:
+            squeeze: bool = False, prepare_periodic: str | None = None, jobs: int = 1,
+            tag: str = "") -> dict:
     """Prepare (if needed), convert, run both cells; returns the curves and their differences.
     With prepare_periodic (a max/rate, 1/s), the periodic cell's sample is not a copy of the
     wall sample but prepared by the same procedure in the periodic cell (prepare.in -var cell
@@ -254,17 +257,18 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
     if conv is None:
         conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
     base = {"preset": preset, **extra}
-    _both(jobs, [(deck, "triaxial_drained", runs, {**base, "sample": sample, "name": "drained_walls"}),
+    _both(jobs, [(deck, "triaxial_drained", runs, {**base, "sample": sample,
+                                                   "name": f"drained_walls{tag}"}),
                  (deck, "triaxial_drained", runs, {**base, "cell": "periodic", "sample": conv,
-                                                   "name": "drained_periodic"})])
-    return analyse(runs, sample, p0)
+                                                   "name": f"drained_periodic{tag}"})])
+    return analyse(runs, sample, p0, tag)
 
 
-def analyse(runs: Path, sample: str, p0: float) -> dict:
-    """The curves of runs/drained_walls and runs/drained_periodic on a common ε_a grid, their
-    differences, and the wall sample's bulk and core state at the start of shear."""
-    w = thermo(runs / "drained_walls" / "thermo.txt")
-    p = thermo(runs / "drained_periodic" / "thermo.txt")
+def analyse(runs: Path, sample: str, p0: float, tag: str = "") -> dict:
+    """The curves of runs/drained_walls<tag> and runs/drained_periodic<tag> on a common ε_a
+    grid, their differences, and the wall sample's bulk and core state at the start of shear."""
+    w = thermo(runs / f"drained_walls{tag}" / "thermo.txt")
+    p = thermo(runs / f"drained_periodic{tag}" / "thermo.txt")
     # monotonic loading part (before the first unload-reload loop)
     out = {"walls": w, "periodic": p, "p0": p0}
     grid = np.linspace(0.002, min(w["ea"].max(), p["ea"].max()), 40)
@@ -286,7 +290,8 @@ def analyse(runs: Path, sample: str, p0: float) -> dict:
     # the wall sample's state away from the walls at the start of shear: "bulk" leaves out the
     # gap against the flat walls (0.5 d50: the first layer of centres), "core" 2 d50
     d50 = float(json.loads((runs / "samples" / f"{sample}.json").read_text())["d50"])
-    run = runs / "drained_walls"
+    run = runs / f"drained_walls{tag}"
+    out["run"] = run
     first = (next(read_particles(str(run / "particles.0.dump"))),
              next(read_contacts(str(run / "contacts.0.dump"))))
     out["d50"], out["L"] = d50, float(np.cbrt(w["volume"][0]))
@@ -312,12 +317,24 @@ def main(argv=None) -> int:
                          "instead of copying the wall sample")
     ap.add_argument("--jobs", type=int, choices=(1, 2), default=1,
                     help="LAMMPS runs at a time: 2 runs the two cells side by side")
+    ap.add_argument("--tag", default="", help="suffix of the two tests' run names")
+    ap.add_argument("--analyse-only", action="store_true",
+                    help="run nothing: read the two tests already in --runs")
     ap.add_argument("-var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
     runs = Path(args.runs)
-    runs.mkdir(parents=True, exist_ok=True)
-    r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze,
-                prepare_periodic=args.prepare_periodic, jobs=args.jobs)
+    if args.analyse_only:
+        missing = [str(runs / f"drained_{c}{args.tag}" / "thermo.txt") for c in ("walls", "periodic")
+                   if not (runs / f"drained_{c}{args.tag}" / "thermo.txt").is_file()]
+        if missing:
+            print(f"ERROR: --analyse-only: no test to read: {', '.join(missing)} missing", file=sys.stderr)
+            return 2
+        p0 = float(dict(args.var).get("p0", "100e3"))
+        r = analyse(runs, f"cells_{args.preset}_walls_p{p0 / 1e3:g}kPa", p0, args.tag)
+    else:
+        runs.mkdir(parents=True, exist_ok=True)
+        r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze,
+                    prepare_periodic=args.prepare_periodic, jobs=args.jobs, tag=args.tag)
     print(f"size: d50/L = {r['d50'] / r['L']:.4f} (L = cube root of the wall cell's volume)")
     print(f"e0 walls {r['e0'][0]:.4f} periodic {r['e0'][1]:.4f}")
     for key in ("bulk", "core"):
@@ -343,7 +360,14 @@ def main(argv=None) -> int:
     print(f"beyond eps_a = 0.005: max |dq|/p0 = {r['dq_over_p0'][late].max():.3f} "
           f"(mean {r['dq_over_p0'][late].mean():.3f}); mean (q walls - q periodic)/p0 = "
           f"{signed.mean():+.3f} ({signed[late].mean():+.3f} beyond 0.005)")
-    ic = interior_curve(runs / "drained_walls", 0.5 * r["d50"])
+    later = r["grid"] > 0.01
+    if later.any():
+        print(f"beyond eps_a = 0.01: max |dq|/p0 = {r['dq_over_p0'][later].max():.3f}")
+    w = r["walls"]
+    start = w["ea"] < 0.002
+    print(f"|dq|/p0 at eps_a = {r['grid'][0]:.4f}: {r['dq_over_p0'][0]:.3f}; wall q peak before "
+          f"eps_a = 0.002: {w['q'][start].max() / 1e3:.1f} kPa" if start.any() else "")
+    ic = interior_curve(r["run"], 0.5 * r["d50"])
     qp = np.interp(ic["ea"], r["periodic"]["ea"], r["periodic"]["q"])
     print("wall cell at 0.5 d50 from the walls (dump frames) vs the periodic cell:")
     print("| eps_a | e | p (kPa) | q (kPa) | q walls (kPa) | q periodic (kPa) |")
