@@ -306,6 +306,26 @@ def analyse(runs: Path, sample: str, p0: float, tag: str = "") -> dict:
     return out
 
 
+def table_row(r: dict, var: list) -> str:
+    """The comparison as a row of bench/CELLS.md's tables (N and seed from the -var list)."""
+    v = dict(var)
+    dq, grid = r["dq_over_p0"], r["grid"]
+    late, later = grid > 0.005, grid > 0.01
+    w = r["walls"]
+    start = w["ea"] < 0.002
+    signed = (r["q_walls"] - r["q_periodic"]) / r["p0"]
+    core = r["core"]
+    cells = [v.get("N", "–"), v.get("seed", "–"), f"{r['d50'] / r['L']:.3f}",
+             f"{r['e0'][0]:.3f} ({core['e']:.3f})" if core else f"{r['e0'][0]:.3f}",
+             f"{core['p'] / 1e3:.0f}" if core else "–", f"{r['e0'][1]:.3f}",
+             f"{dq.max():.3f} ({dq[late].max():.3f}; " + (f"{dq[later].max():.3f})" if later.any() else "–)"),
+             f"{dq.mean():.3f} ({dq[late].mean():.3f})", f"{dq[0]:.3f}", f"{dq[-1]:.3f}",
+             f"{r['dev'].max():.4f}", f"{r['q_walls'][-1] / 1e3:.0f} / {r['q_periodic'][-1] / 1e3:.0f}",
+             f"{signed[late].mean():+.3f}".replace("-", "−"),
+             f"{w['q'][start].max() / 1e3:.0f}" if start.any() else "–"]
+    return "| " + " | ".join(str(c) for c in cells) + " |"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--preset", default="quick")
@@ -367,6 +387,11 @@ def main(argv=None) -> int:
     start = w["ea"] < 0.002
     print(f"|dq|/p0 at eps_a = {r['grid'][0]:.4f}: {r['dq_over_p0'][0]:.3f}; wall q peak before "
           f"eps_a = 0.002: {w['q'][start].max() / 1e3:.1f} kPa" if start.any() else "")
+    print("CELLS.md row (N | seed | d50/L | e walls (core) | core p (kPa) | e periodic | max |dq|/p0 "
+          "(beyond 0.5 %; 1 %) | mean |dq|/p0 (beyond 0.5 %) | |dq|/p0 at the first point | at the last "
+          "| max |d eps_v| | q walls / periodic at the last point (kPa) | mean (q_w - q_p)/p0 beyond 0.5 % "
+          "| wall q peak before 0.2 % (kPa)):")
+    print(table_row(r, args.var))
     ic = interior_curve(r["run"], 0.5 * r["d50"])
     qp = np.interp(ic["ea"], r["periodic"]["ea"], r["periodic"]["q"])
     print("wall cell at 0.5 d50 from the walls (dump frames) vs the periodic cell:")
