@@ -342,6 +342,9 @@ def main(argv=None) -> int:
                     help="run nothing: read the two tests already in --runs")
     ap.add_argument("-var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
+    # run names: letters, digits and '_' (the decks' tropdem_deck options check)
+    if args.tag and not args.tag.replace("_", "").isalnum():
+        ap.error(f"--tag {args.tag}: a run name may only hold letters, digits and '_'")
     runs = Path(args.runs)
     if args.analyse_only:
         missing = [str(runs / f"drained_{c}{args.tag}" / "thermo.txt") for c in ("walls", "periodic")

@@ -198,3 +198,11 @@ def test_analyse_only_without_runs_is_an_error(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("ERROR: --analyse-only") and "drained_walls_I1e-3/thermo.txt" in err
     assert "drained_periodic_I1e-3/thermo.txt" in err
+
+
+def test_tag_with_other_characters_is_refused():
+    """--tag goes into the run names, which the decks allow only letters, digits and '_' in:
+    refused before any LAMMPS run, naming the option."""
+    with pytest.raises(SystemExit) as e:
+        cells_compare.main(["--tag", "_I1e-3", "--analyse-only"])
+    assert e.value.code == 2
