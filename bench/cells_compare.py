@@ -16,7 +16,7 @@ same bulk state.
 With --jobs 2 the two cells' preparations, then their tests, run at the same time (one LAMMPS
 process each): the samples are the same as with --jobs 1, since each run is on its own.
 --tag T names the tests drained_walls<T> and drained_periodic<T> (other test variables on the
-same samples, e.g. `--tag _I1e-3 -var inertial 1e-3`); --analyse-only reads existing runs.
+same samples, e.g. `--tag _I1em3 -var inertial 1e-3`); --analyse-only reads existing runs.
 """
 from __future__ import annotations
 

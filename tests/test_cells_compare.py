@@ -194,10 +194,10 @@ def test_walls_and_periodic_prepared_alike(tmp_path):
 def test_analyse_only_without_runs_is_an_error(tmp_path, capsys):
     """--analyse-only on a directory without the two tests: exit 2 and an ERROR naming the
     missing thermo tables (of the --tag's run names), not a traceback."""
-    assert cells_compare.main(["--analyse-only", "--runs", str(tmp_path), "--tag", "_I1e-3"]) == 2
+    assert cells_compare.main(["--analyse-only", "--runs", str(tmp_path), "--tag", "_I1em3"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("ERROR: --analyse-only") and "drained_walls_I1e-3/thermo.txt" in err
-    assert "drained_periodic_I1e-3/thermo.txt" in err
+    assert err.startswith("ERROR: --analyse-only") and "drained_walls_I1em3/thermo.txt" in err
+    assert "drained_periodic_I1em3/thermo.txt" in err
 
 
 def test_tag_with_other_characters_is_refused():
