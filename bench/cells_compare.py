@@ -77,6 +77,7 @@ write_restart {dst}
 
 
 def deck(name: str, runs: Path, variables: dict[str, str]) -> None:
+    runs = runs.resolve()             # LAMMPS runs in runs' parent: a relative path would nest
     args = ["-in", str(DECKS / f"{name}.in"), "-nocite", "-log", "none",
             "-var", "deckdir", str(DECKS), "-var", "runs", str(runs)]
     for k, v in variables.items():
@@ -345,7 +346,8 @@ def main(argv=None) -> int:
     # run names: letters, digits and '_' (the decks' tropdem_deck options check)
     if args.tag and not args.tag.replace("_", "").isalnum():
         ap.error(f"--tag {args.tag}: a run name may only hold letters, digits and '_'")
-    runs = Path(args.runs)
+    # absolute: LAMMPS runs in runs' parent and gets it as -var runs
+    runs = Path(args.runs).resolve()
     if args.analyse_only:
         missing = [str(runs / f"drained_{c}{args.tag}" / "thermo.txt") for c in ("walls", "periodic")
                    if not (runs / f"drained_{c}{args.tag}" / "thermo.txt").is_file()]

@@ -206,3 +206,19 @@ def test_tag_with_other_characters_is_refused():
     with pytest.raises(SystemExit) as e:
         cells_compare.main(["--tag", "_I1e-3", "--analyse-only"])
     assert e.value.code == 2
+
+
+def test_deck_passes_runs_as_an_absolute_path(tmp_path, monkeypatch):
+    """LAMMPS runs in runs' parent: a relative --runs passed as is would resolve there to
+    runs/runs/... (measured: the samples landed in a nested folder). deck() passes it absolute."""
+    seen = {}
+
+    def fake_run(cmd, cwd, **kw):
+        seen["cmd"], seen["cwd"] = cmd, cwd
+        return cells_compare.subprocess.CompletedProcess(cmd, 0, "")
+    monkeypatch.setattr(cells_compare.subprocess, "run", fake_run)
+    monkeypatch.chdir(tmp_path)
+    cells_compare.deck("prepare", Path("runs") / "x", {"N": "10"})
+    runs = seen["cmd"][seen["cmd"].index("runs") + 1]
+    assert Path(runs) == tmp_path / "runs" / "x" and Path(runs).is_absolute()
+    assert Path(seen["cwd"]) == tmp_path / "runs"
