@@ -16,7 +16,8 @@ same bulk state.
 With --jobs 2 the two cells' preparations, then their tests, run at the same time (one LAMMPS
 process each): the samples are the same as with --jobs 1, since each run is on its own.
 --tag T names the tests drained_walls<T> and drained_periodic<T> (other test variables on the
-same samples, e.g. `--tag _I1em3 -var inertial 1e-3`); --analyse-only reads existing runs.
+same samples, e.g. `--tag _I1em3 -var inertial 1e-3`); --analyse-only reads existing runs;
+--average RUNS1 RUNS2 ... compares the seed-averaged curves of several such folders.
 """
 from __future__ import annotations
 
@@ -265,9 +266,10 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
     return analyse(runs, sample, p0, tag)
 
 
-def analyse(runs: Path, sample: str, p0: float, tag: str = "") -> dict:
+def analyse(runs: Path, sample: str, p0: float, tag: str = "", state: bool = True) -> dict:
     """The curves of runs/drained_walls<tag> and runs/drained_periodic<tag> on a common ε_a
-    grid, their differences, and the wall sample's bulk and core state at the start of shear."""
+    grid, their differences, and (state) the wall sample's bulk and core state at the start of
+    shear."""
     w = thermo(runs / f"drained_walls{tag}" / "thermo.txt")
     p = thermo(runs / f"drained_periodic{tag}" / "thermo.txt")
     # monotonic loading part (before the first unload-reload loop)
@@ -288,6 +290,10 @@ def analyse(runs: Path, sample: str, p0: float, tag: str = "") -> dict:
     out["dq_over_p0"] = np.abs(res["walls"]["q"][:m] - res["periodic"]["q"][:m]) / p0
     out["dev"] = np.abs(res["walls"]["ev"][:m] - res["periodic"]["ev"][:m])
     out["e0"] = (w["e"][0], p["e"][0])
+    out["q_walls"], out["q_periodic"] = res["walls"]["q"][:m], res["periodic"]["q"][:m]
+    out["ev_walls"], out["ev_periodic"] = res["walls"]["ev"][:m], res["periodic"]["ev"][:m]
+    if not state:
+        return out
     # the wall sample's state away from the walls at the start of shear: "bulk" leaves out the
     # gap against the flat walls (0.5 d50: the first layer of centres), "core" 2 d50
     d50 = float(json.loads((runs / "samples" / f"{sample}.json").read_text())["d50"])
@@ -302,9 +308,20 @@ def analyse(runs: Path, sample: str, p0: float, tag: str = "") -> dict:
         except ValueError:
             out[key] = None
     out["profile"] = profile(first[0], d50)
-    out["q_walls"], out["q_periodic"] = res["walls"]["q"][:m], res["periodic"]["q"][:m]
-    out["ev_walls"], out["ev_periodic"] = res["walls"]["ev"][:m], res["periodic"]["ev"][:m]
     return out
+
+
+def seed_average(results: list[dict]) -> dict:
+    """The comparison of the seed-averaged curves: each cell's q and ε_v averaged over the
+    results (of analyse, one per sample) on the grid they share, and the same differences."""
+    top = min(r["grid"][-1] for r in results)
+    grid = results[0]["grid"][results[0]["grid"] <= top + 1e-12]
+    mean = {c: np.mean([np.interp(grid, r["grid"], r[c]) for r in results], axis=0)
+            for c in ("q_walls", "q_periodic", "ev_walls", "ev_periodic")}
+    p0 = results[0]["p0"]
+    return {"grid": grid, "p0": p0, **mean,
+            "dq_over_p0": np.abs(mean["q_walls"] - mean["q_periodic"]) / p0,
+            "dev": np.abs(mean["ev_walls"] - mean["ev_periodic"])}
 
 
 def table_row(r: dict, var: list) -> str:
@@ -341,6 +358,8 @@ def main(argv=None) -> int:
     ap.add_argument("--tag", default="", help="suffix of the two tests' run names")
     ap.add_argument("--analyse-only", action="store_true",
                     help="run nothing: read the two tests already in --runs")
+    ap.add_argument("--average", nargs="+", metavar="RUNS",
+                    help="run nothing: compare the seed-averaged curves of these --runs folders")
     ap.add_argument("-var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
     # run names: letters, digits and '_' (the decks' tropdem_deck options check)
@@ -348,6 +367,17 @@ def main(argv=None) -> int:
         ap.error(f"--tag {args.tag}: a run name may only hold letters, digits and '_'")
     # absolute: LAMMPS runs in runs' parent and gets it as -var runs
     runs = Path(args.runs).resolve()
+    if args.average:
+        p0 = float(dict(args.var).get("p0", "100e3"))
+        sample = f"cells_{args.preset}_walls_p{p0 / 1e3:g}kPa"
+        a = seed_average([analyse(Path(d), sample, p0, args.tag, state=False) for d in args.average])
+        late = a["grid"] > 0.005
+        signed = (a["q_walls"] - a["q_periodic"]) / p0
+        print(f"seed-averaged curves of {len(args.average)} samples per cell: mean |dq|/p0 = "
+              f"{a['dq_over_p0'].mean():.3f}, max {a['dq_over_p0'].max():.3f} (beyond eps_a = 0.005: "
+              f"{a['dq_over_p0'][late].max():.3f}), mean (q walls - q periodic)/p0 beyond 0.005 "
+              f"{signed[late].mean():+.3f}, max |d eps_v| = {a['dev'].max():.4f}")
+        return 0
     if args.analyse_only:
         missing = [str(runs / f"drained_{c}{args.tag}" / "thermo.txt") for c in ("walls", "periodic")
                    if not (runs / f"drained_{c}{args.tag}" / "thermo.txt").is_file()]

@@ -222,3 +222,16 @@ def test_deck_passes_runs_as_an_absolute_path(tmp_path, monkeypatch):
     runs = seen["cmd"][seen["cmd"].index("runs") + 1]
     assert Path(runs) == tmp_path / "runs" / "x" and Path(runs).is_absolute()
     assert Path(seen["cwd"]) == tmp_path / "runs"
+
+
+def test_seed_average_of_two_samples():
+    """seed_average: the cells' curves averaged over the samples, then compared; two samples
+    whose wall q is p0/10 above and below the periodic one average to no difference."""
+    grid = np.linspace(0.002, 0.03, 40)
+    base = {"p0": 1e5, "q_periodic": 1e6 * grid, "ev_walls": grid / 2, "ev_periodic": grid / 2}
+    a = {**base, "grid": grid, "q_walls": 1e6 * grid + 1e4}
+    b = {**base, "grid": grid, "q_walls": 1e6 * grid - 1e4}
+    avg = cells_compare.seed_average([a, b])
+    assert np.allclose(avg["dq_over_p0"], 0, atol=1e-12) and np.allclose(avg["dev"], 0)
+    one = cells_compare.seed_average([a])
+    assert np.allclose(one["dq_over_p0"], 0.1)
