@@ -217,6 +217,17 @@ def interior_curve(run: Path, margin: float) -> dict[str, np.ndarray]:
     return {n: np.array([r[j] for r in rows]) for j, n in enumerate(names)}
 
 
+def sample_name(preset: str, p0: float, cell: str = "walls") -> str:
+    """The name of a cell's prepared sample (runs/samples/<name>.restart), whatever the decks'
+    own naming."""
+    return f"cells_{preset}_{cell}_p{p0 / 1e3:g}kPa"
+
+
+def run_name(cell: str, tag: str = "") -> str:
+    """The run name of a cell's drained test."""
+    return f"drained_{cell}{tag}"
+
+
 def _both(jobs: int, calls: list) -> None:
     """Run the (function, *args) calls, `jobs` at a time; the first failure is raised."""
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
@@ -238,13 +249,13 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
         extra.setdefault(k, "1")
     p0 = float(extra.get("p0", "100e3"))
     # the wall sample named here, so that both cells start from it whatever the decks' naming
-    sample = f"cells_{preset}_walls_p{p0 / 1e3:g}kPa"
+    sample = sample_name(preset, p0)
     preps = []
     if not (runs / "samples" / f"{sample}.restart").exists():
         preps.append((deck, "prepare", runs, {"preset": preset, "sample": sample, **extra}))
     conv = None
     if prepare_periodic is not None:
-        conv = f"cells_{preset}_periodic_p{p0 / 1e3:g}kPa"
+        conv = sample_name(preset, p0, "periodic")
         if not (runs / "samples" / f"{conv}.restart").exists():
             preps.append((deck, "prepare", runs, {"preset": preset, **extra, "cell": "periodic",
                                                   "sample": conv, "servo_rate": prepare_periodic}))
@@ -260,9 +271,9 @@ def compare(runs: Path, preset: str = "quick", extra: dict[str, str] | None = No
         conv = periodic_copy(runs, sample, p0, bulk_e=bulk_e)
     base = {"preset": preset, **extra}
     _both(jobs, [(deck, "triaxial_drained", runs, {**base, "sample": sample,
-                                                   "name": f"drained_walls{tag}"}),
+                                                   "name": run_name("walls", tag)}),
                  (deck, "triaxial_drained", runs, {**base, "cell": "periodic", "sample": conv,
-                                                   "name": f"drained_periodic{tag}"})])
+                                                   "name": run_name("periodic", tag)})])
     return analyse(runs, sample, p0, tag)
 
 
@@ -270,8 +281,8 @@ def analyse(runs: Path, sample: str, p0: float, tag: str = "", state: bool = Tru
     """The curves of runs/drained_walls<tag> and runs/drained_periodic<tag> on a common ε_a
     grid, their differences, and (state) the wall sample's bulk and core state at the start of
     shear."""
-    w = thermo(runs / f"drained_walls{tag}" / "thermo.txt")
-    p = thermo(runs / f"drained_periodic{tag}" / "thermo.txt")
+    w = thermo(runs / run_name("walls", tag) / "thermo.txt")
+    p = thermo(runs / run_name("periodic", tag) / "thermo.txt")
     # monotonic loading part (before the first unload-reload loop)
     out = {"walls": w, "periodic": p, "p0": p0}
     grid = np.linspace(0.002, min(w["ea"].max(), p["ea"].max()), 40)
@@ -297,7 +308,7 @@ def analyse(runs: Path, sample: str, p0: float, tag: str = "", state: bool = Tru
     # the wall sample's state away from the walls at the start of shear: "bulk" leaves out the
     # gap against the flat walls (0.5 d50: the first layer of centres), "core" 2 d50
     d50 = float(json.loads((runs / "samples" / f"{sample}.json").read_text())["d50"])
-    run = runs / f"drained_walls{tag}"
+    run = runs / run_name("walls", tag)
     out["run"] = run
     first = (next(read_particles(str(run / "particles.0.dump"))),
              next(read_contacts(str(run / "contacts.0.dump"))))
@@ -324,23 +335,35 @@ def seed_average(results: list[dict]) -> dict:
             "dev": np.abs(mean["ev_walls"] - mean["ev_periodic"])}
 
 
-def table_row(r: dict, var: list) -> str:
-    """The comparison as a row of bench/CELLS.md's tables (N and seed from the -var list)."""
-    v = dict(var)
+def gaps(r: dict) -> dict:
+    """The measures of the tolerance and of CELLS.md's tables from a comparison (of analyse or
+    seed_average), in units of p0 unless named: |Δq| over the grid, beyond ε_a = 0.5 % and 1 %
+    (None without grid points there), the signed gap (walls − periodic), max |Δε_v|, and the
+    wall q peak before ε_a = 0.2 % (Pa; None without the wall thermo rows)."""
     dq, grid = r["dq_over_p0"], r["grid"]
     late, later = grid > 0.005, grid > 0.01
-    w = r["walls"]
-    start = w["ea"] < 0.002
     signed = (r["q_walls"] - r["q_periodic"]) / r["p0"]
-    core = r["core"]
+    w = r.get("walls")
+    start = w["ea"] < 0.002 if w is not None else np.zeros(0, bool)
+    return {"max": dq.max(), "mean": dq.mean(), "first": dq[0], "last": dq[-1],
+            "max_late": dq[late].max(), "mean_late": dq[late].mean(),
+            "max_later": dq[later].max() if later.any() else None,
+            "signed": signed.mean(), "signed_late": signed[late].mean(), "dev": r["dev"].max(),
+            "peak_start": w["q"][start].max() if start.any() else None}
+
+
+def table_row(r: dict, var: list) -> str:
+    """The comparison as a row of bench/CELLS.md's tables (N and seed from the -var list)."""
+    v, g, core = dict(var), gaps(r), r["core"]
     cells = [v.get("N", "–"), v.get("seed", "–"), f"{r['d50'] / r['L']:.3f}",
              f"{r['e0'][0]:.3f} ({core['e']:.3f})" if core else f"{r['e0'][0]:.3f}",
              f"{core['p'] / 1e3:.0f}" if core else "–", f"{r['e0'][1]:.3f}",
-             f"{dq.max():.3f} ({dq[late].max():.3f}; " + (f"{dq[later].max():.3f})" if later.any() else "–)"),
-             f"{dq.mean():.3f} ({dq[late].mean():.3f})", f"{dq[0]:.3f}", f"{dq[-1]:.3f}",
-             f"{r['dev'].max():.4f}", f"{r['q_walls'][-1] / 1e3:.0f} / {r['q_periodic'][-1] / 1e3:.0f}",
-             f"{signed[late].mean():+.3f}".replace("-", "−"),
-             f"{w['q'][start].max() / 1e3:.0f}" if start.any() else "–"]
+             f"{g['max']:.3f} ({g['max_late']:.3f}; "
+             + (f"{g['max_later']:.3f})" if g["max_later"] is not None else "–)"),
+             f"{g['mean']:.3f} ({g['mean_late']:.3f})", f"{g['first']:.3f}", f"{g['last']:.3f}",
+             f"{g['dev']:.4f}", f"{r['q_walls'][-1] / 1e3:.0f} / {r['q_periodic'][-1] / 1e3:.0f}",
+             f"{g['signed_late']:+.3f}".replace("-", "−"),
+             f"{g['peak_start'] / 1e3:.0f}" if g["peak_start"] is not None else "–"]
     return "| " + " | ".join(str(c) for c in cells) + " |"
 
 
@@ -367,25 +390,23 @@ def main(argv=None) -> int:
         ap.error(f"--tag {args.tag}: a run name may only hold letters, digits and '_'")
     # absolute: LAMMPS runs in runs' parent and gets it as -var runs
     runs = Path(args.runs).resolve()
+    p0 = float(dict(args.var).get("p0", "100e3"))
     if args.average:
-        p0 = float(dict(args.var).get("p0", "100e3"))
-        sample = f"cells_{args.preset}_walls_p{p0 / 1e3:g}kPa"
-        a = seed_average([analyse(Path(d), sample, p0, args.tag, state=False) for d in args.average])
-        late = a["grid"] > 0.005
-        signed = (a["q_walls"] - a["q_periodic"]) / p0
+        a = seed_average([analyse(Path(d), sample_name(args.preset, p0), p0, args.tag, state=False)
+                          for d in args.average])
+        g = gaps(a)
         print(f"seed-averaged curves of {len(args.average)} samples per cell: mean |dq|/p0 = "
-              f"{a['dq_over_p0'].mean():.3f}, max {a['dq_over_p0'].max():.3f} (beyond eps_a = 0.005: "
-              f"{a['dq_over_p0'][late].max():.3f}), mean (q walls - q periodic)/p0 beyond 0.005 "
-              f"{signed[late].mean():+.3f}, max |d eps_v| = {a['dev'].max():.4f}")
+              f"{g['mean']:.3f}, max {g['max']:.3f} (beyond eps_a = 0.005: {g['max_late']:.3f}), "
+              f"mean (q walls - q periodic)/p0 beyond 0.005 {g['signed_late']:+.3f}, "
+              f"max |d eps_v| = {g['dev']:.4f}")
         return 0
     if args.analyse_only:
-        missing = [str(runs / f"drained_{c}{args.tag}" / "thermo.txt") for c in ("walls", "periodic")
-                   if not (runs / f"drained_{c}{args.tag}" / "thermo.txt").is_file()]
+        tables = [runs / run_name(c, args.tag) / "thermo.txt" for c in ("walls", "periodic")]
+        missing = [str(t) for t in tables if not t.is_file()]
         if missing:
             print(f"ERROR: --analyse-only: no test to read: {', '.join(missing)} missing", file=sys.stderr)
             return 2
-        p0 = float(dict(args.var).get("p0", "100e3"))
-        r = analyse(runs, f"cells_{args.preset}_walls_p{p0 / 1e3:g}kPa", p0, args.tag)
+        r = analyse(runs, sample_name(args.preset, p0), p0, args.tag)
     else:
         runs.mkdir(parents=True, exist_ok=True)
         r = compare(runs, args.preset, dict(args.var), squeeze=args.squeeze,
@@ -405,23 +426,18 @@ def main(argv=None) -> int:
     for k in range(0, len(r["grid"]), 4):
         print(f"| {r['grid'][k]:.4f} | {r['q_walls'][k] / 1e3:.1f} | {r['q_periodic'][k] / 1e3:.1f} | "
               f"{r['ev_walls'][k]:.4f} | {r['ev_periodic'][k]:.4f} |")
-    print(f"max |dq|/p0 = {r['dq_over_p0'].max():.3f} (mean {r['dq_over_p0'].mean():.3f}, "
-          f"at eps_a = {r['grid'][-1]:.4f}: {r['dq_over_p0'][-1]:.3f}), "
-          f"max |d eps_v| = {r['dev'].max():.4f}")
+    g = gaps(r)
+    print(f"max |dq|/p0 = {g['max']:.3f} (mean {g['mean']:.3f}, "
+          f"at eps_a = {r['grid'][-1]:.4f}: {g['last']:.3f}), max |d eps_v| = {g['dev']:.4f}")
     # the wall cell's q overshoots in the first few 0.1 % of strain at large N: the branch
     # beyond eps_a = 0.5 % separately, and the sign of the gap (walls minus periodic)
-    late = r["grid"] > 0.005
-    signed = (r["q_walls"] - r["q_periodic"]) / r["p0"]
-    print(f"beyond eps_a = 0.005: max |dq|/p0 = {r['dq_over_p0'][late].max():.3f} "
-          f"(mean {r['dq_over_p0'][late].mean():.3f}); mean (q walls - q periodic)/p0 = "
-          f"{signed.mean():+.3f} ({signed[late].mean():+.3f} beyond 0.005)")
-    later = r["grid"] > 0.01
-    if later.any():
-        print(f"beyond eps_a = 0.01: max |dq|/p0 = {r['dq_over_p0'][later].max():.3f}")
-    w = r["walls"]
-    start = w["ea"] < 0.002
-    print(f"|dq|/p0 at eps_a = {r['grid'][0]:.4f}: {r['dq_over_p0'][0]:.3f}; wall q peak before "
-          f"eps_a = 0.002: {w['q'][start].max() / 1e3:.1f} kPa" if start.any() else "")
+    print(f"beyond eps_a = 0.005: max |dq|/p0 = {g['max_late']:.3f} (mean {g['mean_late']:.3f}); "
+          f"mean (q walls - q periodic)/p0 = {g['signed']:+.3f} ({g['signed_late']:+.3f} beyond 0.005)")
+    if g["max_later"] is not None:
+        print(f"beyond eps_a = 0.01: max |dq|/p0 = {g['max_later']:.3f}")
+    if g["peak_start"] is not None:
+        print(f"|dq|/p0 at eps_a = {r['grid'][0]:.4f}: {g['first']:.3f}; wall q peak before "
+              f"eps_a = 0.002: {g['peak_start'] / 1e3:.1f} kPa")
     print("CELLS.md row (N | seed | d50/L | e walls (core) | core p (kPa) | e periodic | max |dq|/p0 "
           "(beyond 0.5 %; 1 %) | mean |dq|/p0 (beyond 0.5 %) | |dq|/p0 at the first point | at the last "
           "| max |d eps_v| | q walls / periodic at the last point (kPa) | mean (q_w - q_p)/p0 beyond 0.5 % "

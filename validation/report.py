@@ -561,21 +561,25 @@ def short(text: str, n: int = 140) -> str:
     return text if len(text) <= n else text[:n - 1].rstrip() + "…"
 
 
-def changes_since(body: str) -> list[str] | None:
+def watched_history() -> list[str]:
+    """Every commit of HEAD that changed PATHSPEC, newest first (short hashes)."""
+    return git("rev-list", "--abbrev-commit", "HEAD", "--", *PATHSPEC).split()
+
+
+def changes_since(body: str, history: list[str]) -> list[str] | None:
     """The commits (short hashes, newest first) that changed WATCHED after any of the run
     commits a section's provenance line names; None when it names none or git does not know one
-    of them (a shallow clone, a commit never pushed)."""
+    of them (a shallow clone, a commit never pushed). history: watched_history(), for the order."""
     m = RUN_COMMITS.search(body)
     if m is None:
         return None
-    seen: list[str] = []
+    seen: set[str] = set()
     for c in m.group(1).split(", "):
         out = git("rev-list", "--abbrev-commit", f"{c}..HEAD", "--", *PATHSPEC)
         if out == "unknown":
             return None
-        seen += [h for h in out.split() if h not in seen]
-    order = git("rev-list", "--abbrev-commit", "HEAD", "--", *PATHSPEC).split()
-    return sorted(seen, key=order.index)
+        seen.update(out.split())
+    return [h for h in history if h in seen]
 
 
 def provenance(paths: list[Path]) -> dict:
@@ -658,13 +662,14 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
     parts += [f"| figure group | verdicts | commits changing {' or '.join(f'`{w}/`' for w in WATCHED)} "
               "(not *.md) since its runs |", "|---|---|---|"]
     bodies = []
-    changed: list[str] = []
+    history = watched_history()
+    changed: set[str] = set()
 
     def since(body: str) -> str:
-        c = changes_since(body)
+        c = changes_since(body, history)
         if c is None:
             return "run commit not known"
-        changed.extend(h for h in c if h not in changed)
+        changed.update(c)
         return f"{len(c)}" + (f" (newest {c[0]})" if c else "")
     for key, g in cfg["groups"].items():
         p = secdir / f"fig{key}.md"
@@ -689,10 +694,9 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
             parts.append(f"| {levels_title(cfg)} | {'measured' if there else NOT_RUN} | "
                          f"{since(body) if there else '–'} |")
     if changed:
-        order = git("rev-list", "--abbrev-commit", "HEAD", "--", *PATHSPEC).split()
         parts += ["", "Commits that changed the decks or the plugin after some section's runs, "
                   "newest first (those sections' numbers predate them; `git show HASH`):", ""]
-        parts += [f"- {h} {short(git('log', '-1', '--format=%cs %s', h))}" for h in sorted(changed, key=order.index)]
+        parts += [f"- {h} {short(git('log', '-1', '--format=%cs %s', h))}" for h in history if h in changed]
     return "\n".join(parts) + "\n\n" + "\n".join(bodies)
 
 
