@@ -85,6 +85,13 @@ samples:
   # Figs. 19-20: cyclic, e = 0.62, 100 kPa
   cyc_e062: {overlaps: {paper: 2000}, target_e: {paper: 0.62}}
 
+  # issue 26 item 4 (validation/skeleton.md, not a figure group): the mixture samples under the
+  # earlier registry rule (every pair that touched), the same clouds (seed, overlaps, fraction)
+  mix_e071_touched:        {overlaps: {paper: 2000}, target_e: {paper: 0.71}, registry_rule: touched}
+  mix_e071_mur005_touched: {overlaps: {paper: 2000}, target_e: {paper: 0.71}, registry_rule: touched, mur_f: 0.05}
+  f0d0_half_touched:   {overlaps: {paper: 2000}, f0: 0.75, d0: 0.25e-3, target_e: {paper: 0.71}, registry_rule: touched}
+  f0d0_double_touched: {overlaps: {paper: 2000}, f0: 3.0, d0: 1.0e-3, target_e: {paper: 0.71}, registry_rule: touched}
+
 # lab runs: sample, deck, test variables (on top of the sample's), a label for the figures
 runs:
   drained_mixture: {sample: mix_e071, deck: triaxial_drained, label: mixture,
@@ -122,6 +129,23 @@ runs:
   cyc_a002: {sample: cyc_e062, deck: cyclic, label: "0.2 %", vars: {amplitude: 0.002, cycles: 50}}
   cyc_a005: {sample: cyc_e062, deck: cyclic, label: "0.5 %", vars: {amplitude: 0.005, cycles: 50}}
   cyc_a010: {sample: cyc_e062, deck: cyclic, label: "1 %", vars: {amplitude: 0.010, cycles: 50}}
+
+  # issue 26 item 4 (validation/skeleton.md): drained 100 kPa to 20 % on both registry rules; with
+  # drained_mixture, f0d0_half and f0d0_double (the paper preset's rule) they make its table
+  skel_mur005:      {sample: mix_e071, deck: triaxial_drained, label: "fine mu_r 0.05 (switched)",
+                     vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1, mur_f: 0.05}}
+  skel_mur005_prep: {sample: mix_e071_mur005, deck: triaxial_drained, label: "fine mu_r 0.05 (prepared)",
+                     vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1, mur_f: 0.05}}
+  skel_touched:     {sample: mix_e071_touched, deck: triaxial_drained, label: "touched",
+                     vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1}}
+  skel_touched_mur005:      {sample: mix_e071_touched, deck: triaxial_drained, label: "touched, fine mu_r 0.05 (switched)",
+                             vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1, mur_f: 0.05}}
+  skel_touched_mur005_prep: {sample: mix_e071_mur005_touched, deck: triaxial_drained, label: "touched, fine mu_r 0.05 (prepared)",
+                             vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1, mur_f: 0.05}}
+  skel_touched_f0d0_half:   {sample: f0d0_half_touched, deck: triaxial_drained, label: "touched, F0 0.75 N, D0 0.25 mm",
+                             vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1}}
+  skel_touched_f0d0_double: {sample: f0d0_double_touched, deck: triaxial_drained, label: "touched, F0 3 N, D0 1 mm",
+                             vars: {ea_max: 0.20, loop1: 1, loop2: 1, loop3: 1}}
 
 # what the cheaper level costs in accuracy: this run at both levels, q and εv at these axial
 # strains (validation/report.py levels; target `levels`: make paper LEVEL=paper FIG=levels runs
