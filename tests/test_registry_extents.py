@@ -314,3 +314,24 @@ def test_prepare_with_extents(tmp_path):
     got = read_registry(prep / "reg.txt")
     assert got == want
     assert len(got) > 50
+
+
+def test_contact_local_with_a_near_coarse_pair_and_no_contact(tmp_path):
+    """A registered coarse pair within the fine law's range D0 that does not touch is no
+    contact (the coarse law has no attraction): compute contact/local gives no row and no
+    crash when it is the only pair in range (the paper preset's relaxed cloud at the first
+    compaction trial, seed 12345, overlaps 2000, fraction 0.35: a segfault until the fix)."""
+    atoms = [(1, 0.0, 0.0, 0.0, R1), (2, R1 + R2 + 3e-4, 0.0, 0.0, R2)]   # gap 0.3 mm < D0
+    script = (header(atoms, box=0.4) + "contact_registry record\n"
+              + "contact_registry freeze extents\ncontact_registry write reg.txt\n"
+              + "compute cl all contact/local\n"
+              + "compute nrow all reduce sum c_cl[5] inputs local\n"
+              + "thermo_style custom step c_ph[1] c_ph[2] c_ph[4] c_nrow\n"
+              + "run 0\n"
+              + 'print "ROWS $(c_ph[1]) $(c_ph[2]) $(c_ph[4]) $(c_nrow)"\n')
+    proc = run_lmp(script, tmp_path)
+    assert read_registry(tmp_path / "reg.txt") == [(1, 2)]
+    m = re.search(r"ROWS (\S+) (\S+) (\S+) (\S+)", proc.stdout)
+    assert m, proc.stdout[-2000:]
+    # no coarse or fine contact, one registered pair, sum of normal forces over no rows 0
+    assert [float(g) for g in m.groups()] == [0.0, 0.0, 1.0, 0.0]

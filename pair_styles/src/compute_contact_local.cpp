@@ -61,16 +61,16 @@ int ComputeContactLocal::count_or_fill(bool fill)
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double lim = radius[i] + radius[j] + pair->range_of(type[i], type[j]);
       if (dx * dx + dy * dy + dz * dz >= lim * lim) continue;
-      if (!fill) {
-        double tmp[PairGranularTropdem::NSINGLE];
-        if (pair->contact_values(i, j, cmem->slot(i, jj), false, tmp, fforce)) n++;
-        continue;
-      }
-      if (pair->contact_values(i, j, cmem->slot(i, jj), false, &rows[n][2], fforce)) {
+      // into a buffer first: a pair within range need not interact (a coarse pair has no
+      // attraction), so rows may hold no row for it (none at all when nothing interacts)
+      double tmp[PairGranularTropdem::NSINGLE];
+      if (!pair->contact_values(i, j, cmem->slot(i, jj), false, tmp, fforce)) continue;
+      if (fill) {
         rows[n][0] = (double) tag[i];
         rows[n][1] = (double) tag[j];
-        n++;
+        for (int k = 0; k < PairGranularTropdem::NSINGLE; k++) rows[n][2 + k] = tmp[k];
       }
+      n++;
     }
   }
   return n;
