@@ -66,6 +66,7 @@ set(TROPDEM_SOURCES
   src/fix_tropdem_stop.cpp
   src/fix_tropdem_path.cpp
   src/deck_command.cpp
+  src/run_folder.cpp
 )
 add_library(tropdemplugin MODULE ${TROPDEM_SOURCES})
 target_link_libraries(tropdemplugin PRIVATE LAMMPS::lammps)
@@ -83,7 +84,8 @@ if(TROPDEM_UNITTESTS)
   find_package(GTest REQUIRED)
   add_executable(test_contact_law unittest/test_contact_law.cpp unittest/test_wall_contact.cpp
                  unittest/test_grading.cpp unittest/test_search.cpp
-                 unittest/test_strain_path.cpp)
+                 unittest/test_strain_path.cpp unittest/test_run_folder.cpp
+                 src/run_folder.cpp)
   target_include_directories(test_contact_law PRIVATE src)
   target_link_libraries(test_contact_law PRIVATE GTest::gtest_main)
   enable_testing()

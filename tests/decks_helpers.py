@@ -13,6 +13,25 @@ ROOT = Path(__file__).resolve().parent.parent
 DECKS = ROOT / "decks"
 
 
+def deck_head(decks: Path | None = None) -> str:
+    """The start of a lab deck (decks/cyclic.in) up to the sample's name, without its test's
+    check: deckdir, the options (tropdem_deck options: -var, preset, defaults) and
+    common/sample_key.in (sample_name, sample_file ...). No simulation."""
+    decks = Path(decks or DECKS)
+    text = (decks / "cyclic.in").read_text().replace("&\n", "")
+    out = []
+    for line in text.splitlines():
+        if line.startswith("#") or line.startswith("tropdem_deck check") or \
+                line.startswith("variable name "):
+            continue
+        if line.startswith("variable deckdir"):
+            line = f"variable deckdir index {decks}"
+        out.append(line)
+        if "common/sample_key.in" in line:
+            return "\n".join(out) + "\n"
+    raise AssertionError("decks/cyclic.in: no include of common/sample_key.in")
+
+
 def deck_cmd(deck: str, runs: Path, nprocs: int = 1, **variables) -> list[str]:
     args = ["-in", str(DECKS / f"{deck}.in"), "-nocite", "-log", "none",
             "-var", "deckdir", str(DECKS), "-var", "runs", str(runs)]

@@ -32,24 +32,33 @@ CONTACT_VALUES = tuple(c.name for c in contact_columns())
 CONTACT_DUMP_COLUMNS = ("id1", "id2") + CONTACT_VALUES
 
 
-THERMO_ROW = ROOT / "decks" / "common" / "thermo_row.in"
+LAB_OUTPUT = ROOT / "decks" / "common" / "lab_output.in"
 
 
 def thermo_row() -> list[str]:
-    """The thermo row's fields, from its one source decks/common/thermo_row.in (lab_output.in's
-    fix print and lab_finish.in's last row both include it)."""
-    text = THERMO_ROW.read_text(encoding="utf-8")
-    m = re.search(r'^\$\{row_writer\} "([^"]*)" \$\{row_to\}$', text, re.M)
-    assert m, f"{THERMO_ROW}: no thermo row"
+    """The thermo row's fields, from its one source: the variable thermo_row of
+    decks/common/lab_output.in (its fix print writes it, lab_finish.in prints it at the end)."""
+    text = LAB_OUTPUT.read_text(encoding="utf-8")
+    m = re.search(r"""^variable thermo_row string '"([^"']*)"'$""", text, re.M)
+    assert m, f"{LAB_OUTPUT}: no thermo row"
     return m.group(1).split()
 
 
 def thermo_title() -> list[str]:
     """The thermo table's column names: the title of lab_output.in's fix print."""
-    out = (ROOT / "decks" / "common" / "lab_output.in").read_text(encoding="utf-8")
+    out = LAB_OUTPUT.read_text(encoding="utf-8")
     m = re.search(r"title '# ([^']*)'", out)
     assert m, "lab_output.in: no title of the thermo table"
     return m.group(1).split()
+
+
+def deck_string(file: str, name: str) -> str:
+    """The value of ``variable NAME string "..."`` in decks/common/FILE (the dump columns and
+    their names: pcols, pnames in cell_walls.in, cell_periodic.in; cnames in system.in)."""
+    path = ROOT / "decks" / "common" / file
+    m = re.search(rf'^variable {name}\s+string "([^"]*)"$', path.read_text(encoding="utf-8"), re.M)
+    assert m, f"{path}: no variable {name}"
+    return m.group(1)
 
 
 LAW_HEADER = ROOT / "pair_styles" / "src" / "contact_law.h"

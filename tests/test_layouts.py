@@ -1,7 +1,8 @@
 """Every copy of a layout agrees with its one source (a drift between them fails here).
 
 Contact values: pair_styles/src/contact_columns.h (read by tests/layouts.py); the thermo row:
-decks/common/thermo_row.in (the title in lab_output.in names the columns tropdem-post reads);
+the variable thermo_row of decks/common/lab_output.in (the title of its fix print names the
+columns tropdem-post reads);
 compute contact/phases' vector: TROPDEM_PHASE_VALUES of pair_styles/src/compute_contact_phases.h.
 """
 from __future__ import annotations
@@ -9,7 +10,7 @@ from __future__ import annotations
 import re
 
 from layouts import (CONTACT_DUMP_COLUMNS, CONTACT_VALUES, ROOT, contact_columns, thermo_row,
-                     cell_enum, law_fields, phase_values, table2, thermo_title)
+                     cell_enum, deck_string, law_fields, phase_values, table2, thermo_title)
 
 import tropdem_post.contacts as contacts
 
@@ -24,7 +25,7 @@ def test_contact_table_is_read():
 
 
 def test_deck_colnames():
-    text = (ROOT / "decks/common/contact_colnames.in").read_text(encoding="utf-8")
+    text = deck_string("system.in", "cnames")
     pairs = re.findall(r"colname\s+(\d+)\s+(\S+)", text)
     assert [int(k) for k, _ in pairs] == list(range(1, len(CONTACT_DUMP_COLUMNS) + 1))
     assert tuple(n for _, n in pairs) == CONTACT_DUMP_COLUMNS
@@ -68,14 +69,16 @@ def test_thermo_row_written_once():
     names = thermo_title()
     assert len(fields) == len(names) and len(set(names)) == len(names)
     assert all(f.startswith("$(") and f.endswith(")") for f in fields)
-    # the row is written in thermo_row.in only: both writers include it, no deck file copies it
+    # the row is written in lab_output.in only (the variable thermo_row): its fix print and
+    # lab_finish.in's last row use the variable, no deck file copies the row
     head = " ".join(fields[:3])
     copies = [p.relative_to(ROOT).as_posix() for p in sorted((ROOT / "decks").rglob("*.in"))
               if head in p.read_text(encoding="utf-8")]
-    assert copies == ["decks/common/thermo_row.in"], copies
-    for writer in ("lab_output.in", "lab_finish.in"):
-        text = (ROOT / "decks" / "common" / writer).read_text(encoding="utf-8")
-        assert "include ${deckdir}/common/thermo_row.in" in text, writer
+    assert copies == ["decks/common/lab_output.in"], copies
+    output = (ROOT / "decks/common/lab_output.in").read_text(encoding="utf-8")
+    assert re.search(r"^fix table all print \$\{thermo_every\} \$\{thermo_row\} ", output, re.M)
+    finish = (ROOT / "decks/common/lab_finish.in").read_text(encoding="utf-8")
+    assert '"print ${thermo_row} append ${rundir}/thermo.txt screen no"' in finish
 
 
 def test_thermo_names_of_the_tests():
@@ -159,8 +162,12 @@ def test_cell_vector_in_the_decks_and_the_manual():
 
 def test_cell_per_atom_columns_in_the_decks():
     pa = cell_enum("PerAtom")
-    text = (ROOT / "decks/common/particle_colnames.in").read_text(encoding="utf-8")
+    text = deck_string("cell_walls.in", "pnames")
     names = dict((int(k), n) for k, n in re.findall(r"colname (\d+) (\w+)", text))
+    # the columns: the 12 particle ones, then fix tropdem/cell's per-atom array
+    assert deck_string("cell_walls.in", "pcols").split() == \
+        deck_string("cell_periodic.in", "pcols").split() + ["f_cell[*]"]
+    assert deck_string("cell_periodic.in", "pnames") == ""
     first = min(names)        # f_cell[*] follows the 12 particle columns
     assert first == 13 and len(names) == pa["NPERATOM"]
     assert names[first + pa["PA_FORCE"]] == "wfx"
@@ -217,10 +224,10 @@ def test_phase_values_in_the_decks():
     names = [v.name for v in phase_values()]
     checked = 0
     for path in sorted((ROOT / "decks").rglob("*.in")):
-        if path.name == "thermo_row.in":
-            continue
         for line in path.read_text(encoding="utf-8").splitlines():
             if "c_ph[" not in line or line.lstrip().startswith("#"):
+                continue
+            if line.startswith("variable thermo_row string"):    # the thermo row: checked above
                 continue
             where = f"{path.relative_to(ROOT)}: {line.strip()}"
             idx = [int(k) for k in C_PH.findall(line)]

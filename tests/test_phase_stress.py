@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from lmprun import run_lmp, thermo_table
-from layouts import ROOT, phase_values
+from layouts import ROOT, deck_string, phase_values
 
 import tropdem_post as tp
 from tropdem_post.stress import Q_SHARE_MIN, phase_shares
@@ -113,8 +113,8 @@ def script(procs: str = "") -> str:
     for i, x, y, z, _ in positions(apart_fine=False):
         lines.append(f"set atom {i} x {x!r} y {y!r} z {z!r}")
     lines += ["dump sc all local 1 contacts.dump c_cl[*]",
-              f"include {ROOT}/decks/common/contact_colnames.in",
-              "dump_modify sc format float %.17g", "run 0"]
+              # the decks' contact column names (cnames of decks/common/system.in)
+              f'dump_modify sc format float %.17g {deck_string("system.in", "cnames")}', "run 0"]
     return "\n".join(lines) + "\n"
 
 

@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from decks_helpers import DECKS, deck_cmd, run_deck, summary
+from decks_helpers import DECKS, deck_cmd, deck_head, run_deck, summary
 from lmprun import BIN, engine_env, lmp_command
 
 ENV = {"OMP_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"}
@@ -182,8 +182,7 @@ def test_inertial_warning_and_time_step_escape(tmp_path):
     """Above the quasi-static 1e-3 (given with -var) a WARNING and the check goes on; the
     quick preset's own 2e-3 is its documented choice (no word); -var dt_unstable yes lets a
     time-step study go past the stable limit."""
-    script = "variable deckdir index {d}\ninclude {d}/common/begin.in\ntropdem_deck check cyclic\nprint CHECKED\n"
-    script = script.format(d=DECKS)
+    script = deck_head() + "tropdem_deck check cyclic\nprint CHECKED\n"
     warn = lmp(tmp_path, script, "preset", "paper", "inertial", "2e-3")
     assert warn.returncode == 0 and "CHECKED" in warn.stdout
     assert [ln for ln in warn.stdout.splitlines() if ln.startswith("WARNING")] == [
@@ -196,10 +195,10 @@ def test_inertial_warning_and_time_step_escape(tmp_path):
 
 
 def test_defaults_of_both_presets_are_in_range(tmp_path):
-    script = ("variable deckdir index {d}\ninclude {d}/common/begin.in\n" +
+    script = (deck_head() +
               "".join(f"tropdem_deck check {t}\n" for t in
                       ("prepare", "drained", "undrained", "cyclic", "oedometer")) +
-              "print CHECKED\n").format(d=DECKS)
+              "print CHECKED\n")
     for preset in ("paper", "quick"):
         proc = lmp(tmp_path, script, "preset", preset)
         assert proc.returncode == 0 and "CHECKED" in proc.stdout, proc.stdout[-1500:]

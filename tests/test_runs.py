@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from tropdem_post.thermo import read_thermo
-from decks_helpers import DECKS, deck_cmd, run_deck, summary, thermo
+from decks_helpers import DECKS, deck_cmd, deck_head, run_deck, summary, thermo
 from lmprun import BIN, LMP, MPIRUN, engine_env, lmp_command, wheel_only
 
 ENV = {"OMP_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"}
@@ -45,10 +45,9 @@ def test_lab_deck_reuses_the_sample(runs):
 
 
 def sample_name(tmp_path, **variables):
-    """The sample name a deck uses with these options (begin.in only: no simulation)."""
+    """The sample name a deck uses with these options (the deck's start only: no simulation)."""
     script = tmp_path / "in.name"
-    script.write_text(f"variable deckdir index {DECKS}\ninclude ${{deckdir}}/common/begin.in\n"
-                      "print \"SAMPLE ${sample_name}\"\n")
+    script.write_text(deck_head() + "print \"SAMPLE ${sample_name}\"\n")
     variables.setdefault("preset", "quick")
     cmd = [str(LMP), "-in", str(script), "-log", "none", "-nocite"]
     for k, v in variables.items():
@@ -418,11 +417,10 @@ def test_periodic_resume_is_the_run_split_at_the_checkpoint(tmp_path):
     decks = tmp_path / "decks"
     shutil.copytree(DECKS, decks)
     deck = decks / "triaxial_undrained.in"
-    # the undrained test is one leg (common/path.in, one run): its run split at step 2000
-    legs = decks / "common" / "path.in"
+    # the undrained test is one leg (fix tropdem/path, the deck's one run): its run split at step 2000
     one_run = "run ${nsteps_max} upto\n"
-    assert legs.read_text().count(one_run) == 1 and re.search(r'path_legs\s+string "strain \$\{ea_max\}"\n', deck.read_text())
-    legs.write_text(legs.read_text().replace(one_run, "run 2000 upto\n" + one_run))
+    assert deck.read_text().count(one_run) == 1 and re.search(r'path_legs\s+string "strain \$\{ea_max\}"\n', deck.read_text())
+    deck.write_text(deck.read_text().replace(one_run, "run 2000 upto\n" + one_run))
     runs = tmp_path / "runs"
     kw = dict(RESUMED["triaxial_undrained"][0], cell="periodic", damping=0, ckpt_keep=0)
     run_deck("triaxial_undrained", runs, name="whole", **kw)

@@ -3,6 +3,8 @@
 ------------------------------------------------------------------------- */
 #include "deck_command.h"
 
+#include "run_folder.h"
+
 #include "comm.h"
 #include "error.h"
 #include "lammps.h"
@@ -18,6 +20,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <set>
@@ -306,10 +309,17 @@ void DeckCommand::command(int narg, char **arg)
     claim(arg[1], arg[2], arg[3]);
   else if (what == "state" && narg == 4)
     state(arg[1], arg[2], arg[3]);
+  else if (what == "run" && narg == 6)
+    run(arg[1], arg[2], arg[3], arg[4], arg[5]);
+  else if (what == "runkey" && narg >= 3)
+    runkey(narg - 1, arg + 1);
+  else if (what == "finish" && narg == 2)
+    finish(arg[1]);
   else
     error->all(FLERR, "tropdem_deck: unknown or incomplete sub-command {} (expected options, "
                "key VAR FILE name value ..., lock BASE, unlock BASE, check TEST, ranges FILE, "
-               "claim DIR new|resume yes|no or state E P P0)", what);
+               "claim DIR new|resume yes|no, state E P P0, run DIR yes|no yes|no SAMPLE "
+               "PREPARE|none, runkey DIR yes|no name value ... or finish DIR)", what);
 }
 
 void DeckCommand::options(int narg, char **arg)
@@ -378,6 +388,43 @@ void DeckCommand::options(int narg, char **arg)
     }
   }
   var->set(fmt::format("{} string yes", MARK));
+
+  // the values: the chosen preset's (the FILE preset_<NAME>.in of -var preset NAME, else of
+  // the files' default), then the other files' defaults, each 'variable NAME index VALUE' as
+  // the line reads (an index variable given with -var keeps its value)
+  std::map<std::string, std::string> presets;
+  std::vector<std::string> plain;
+  for (int f = 0; f < narg; ++f) {
+    const std::string base = platform::path_basename(arg[f]);
+    if (base.rfind("preset_", 0) == 0 && base.size() > 10 && base.substr(base.size() - 3) == ".in")
+      presets[base.substr(7, base.size() - 10)] = arg[f];
+    else
+      plain.push_back(arg[f]);
+  }
+  std::vector<std::string> files;
+  if (!presets.empty()) {
+    const char *given = var->find("preset") >= 0 ? var->retrieve("preset") : nullptr;
+    const std::string preset = given ? given : (known.count("preset") ? known["preset"] : "");
+    if (!presets.count(preset)) {
+      std::string names;
+      for (auto it = presets.begin(); it != presets.end(); ++it)
+        names += (names.empty() ? "" : std::next(it) == presets.end() ? " or " : ", ") + it->first;
+      stop(2, fmt::format("ERROR: -var preset {}: unknown preset (expected {})", preset, names));
+    }
+    files.push_back(presets[preset]);
+  }
+  files.insert(files.end(), plain.begin(), plain.end());
+  for (const auto &file : files) {
+    std::ifstream in(file);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.erase(hash);
+      const auto words = utils::split_words(line);
+      if (words.size() == 4 && words[0] == "variable" && words[2] == "index")
+        input->one(fmt::format("variable {} index {}", words[1], words[3]));
+    }
+  }
 }
 
 void DeckCommand::key(int narg, char **arg)
@@ -546,6 +593,8 @@ void DeckCommand::check(const std::string &test)
     if (have(n) && have("N") && value(n) > std::floor(value("N") / 2))
       fail(fmt::format("-var {} {}: must be <= N / 2 = {} (each sphere in one pair at most)", n,
                        text(n), num(std::floor(value("N") / 2))));
+  if (test == "oedometer" && have("cell") && text("cell") != "walls")
+    stop(2, "ERROR: the oedometer deck needs -var cell walls (rigid lateral walls)");
   if (test == "oedometer" && have("oedo_max")) {
     if (!(value("oedo_max") > value("p0")))
       fail(fmt::format("-var oedo_max {}: must exceed p0 = {}", text("oedo_max"), text("p0")));
@@ -677,4 +726,120 @@ void DeckCommand::state(const std::string &e, const std::string &p, const std::s
     stop(2, fmt::format("ERROR: the prepared sample is unphysical: p = {} Pa, far from p0 = {} Pa"
                         " (more than 50 % off: not in equilibrium at p0); not saved (raise "
                         "-var comp_max, or check the cell and p0)", p, p0));
+}
+
+namespace {
+
+// rank 0's text on every rank
+std::string bcast(const std::string &text, int me, MPI_Comm world)
+{
+  int n = me == 0 ? static_cast<int>(text.size()) : 0;
+  MPI_Bcast(&n, 1, MPI_INT, 0, world);
+  std::vector<char> buf(text.begin(), text.end());
+  buf.resize(n);
+  if (n > 0) MPI_Bcast(buf.data(), n, MPI_CHAR, 0, world);
+  return std::string(buf.begin(), buf.end());
+}
+
+}    // namespace
+
+void DeckCommand::run(const std::string &dir, const std::string &resume,
+                      const std::string &overwrite, const std::string &sample,
+                      const std::string &prepare)
+{
+  namespace rf = tropdem::run_folder;
+  if (resume != "yes" && resume != "no")
+    error->all(FLERR, "tropdem_deck run {} {}: expected yes or no (-var resume)", dir, resume);
+  const int me = comm->me;
+  const std::string name = platform::path_basename(dir);
+  std::string sname = platform::path_basename(sample);
+  if (sname.size() > 8 && sname.substr(sname.size() - 8) == ".restart")
+    sname.erase(sname.size() - 8);
+  int there = me == 0 ? is_file(sample) : 0;
+  MPI_Bcast(&there, 1, MPI_INT, 0, world);
+  if (!there && prepare == "none")
+    stop(2, fmt::format("ERROR: -var sample {}: {} does not exist (prepare it with "
+                        "decks/prepare.in -var sample {}, or leave -var sample out to have the "
+                        "default one prepared)", sname, sample, sname));
+  if (!there && resume == "yes")
+    stop(2, fmt::format("ERROR: -var resume yes: the sample of run {}, {}, does not exist (its "
+                        "d50 and r_min are in its .vars file)", name, sample));
+  claim(dir, resume == "yes" ? "resume" : "new", overwrite);
+  Variable *var = input->variable;
+  if (resume == "no") {
+    if (!there) {
+      // the default sample of these options, by decks/prepare.in as an input file of its own
+      // (its variables stay; LAMMPS is cleared after it)
+      if (me == 0)
+        utils::logmesg(lmp, "sample {} not found: preparing it (decks/prepare.in)\n", sample);
+      var->set("reprepare string no");
+      input->file(prepare.c_str());
+      input->one("clear");
+      var->set("eq_thermo delete");
+    }
+    if (me == 0) rf::remove_outputs(dir);
+    var->set(fmt::format("rundir string {}", dir));
+    input->one(fmt::format("log {}/log.lammps", dir));
+    return;
+  }
+  // a resume: the newest complete checkpoint; the rows and frames after it are written again
+  // (the row of its step, which the resumed run's set-up prints again, is kept from this run)
+  rf::Checkpoint ckpt;
+  if (me == 0) {
+    ckpt = rf::newest_checkpoint(dir);
+    if (!ckpt.file.empty()) {
+      rf::clean_thermo(dir + "/thermo.txt", ckpt.step);
+      rf::drop_frames_after(dir, ckpt.step);
+    }
+  }
+  ckpt.file = bcast(ckpt.file, me, world);
+  MPI_Bcast(&ckpt.step, 1, MPI_LONG_LONG, 0, world);
+  if (ckpt.file.empty())
+    stop(2, fmt::format("ERROR: -var resume yes: no checkpoint of run {} in {} (nothing to "
+                        "resume; run it without -var resume yes)", name, dir));
+  var->set(fmt::format("rundir string {}", dir));
+  var->set(fmt::format("ckpt string {}", ckpt.file));
+  var->set(fmt::format("ckpt_step equal {}", ckpt.step));
+  input->one(fmt::format("log {}/log.lammps append", dir));
+  if (me == 0)
+    utils::logmesg(lmp, "resuming {} from {} (step {})\n", name, ckpt.file, ckpt.step);
+}
+
+void DeckCommand::runkey(int narg, char **arg)
+{
+  namespace rf = tropdem::run_folder;
+  const std::string dir = arg[0], resume = arg[1];
+  if (resume != "yes" && resume != "no")
+    error->all(FLERR, "tropdem_deck runkey {} {}: expected yes or no (-var resume)", dir, resume);
+  std::string key;
+  for (int i = 2; i < narg; ++i) key += (i > 2 ? " " : "") + std::string(arg[i]);
+  std::string diff;
+  int status = 0;
+  if (comm->me == 0) {
+    const std::string file = dir + "/run.key";
+    if (resume == "no") {
+      FILE *fp = fopen(file.c_str(), "w");
+      if (!fp || fprintf(fp, "%s\n", key.c_str()) < 0) status = 1;
+      if (fp && fclose(fp) != 0) status = 1;
+    } else {
+      bool ok = false;
+      const std::string was = rf::read_text(file, &ok);
+      if (ok) diff = rf::key_difference(was, key);    // (a run from before run.key: none)
+    }
+  }
+  MPI_Bcast(&status, 1, MPI_INT, 0, world);
+  if (status) error->all(FLERR, "tropdem_deck runkey: cannot write {}/run.key", dir);
+  diff = bcast(diff, comm->me, world);
+  if (!diff.empty())
+    stop(2, fmt::format("ERROR: -var resume yes: run {} was started with other options ({}): "
+                        "resume it with the options it was started with",
+                        platform::path_basename(dir), diff));
+}
+
+void DeckCommand::finish(const std::string &dir)
+{
+  int ok = 1;
+  if (comm->me == 0) ok = tropdem::run_folder::clean_thermo(dir + "/thermo.txt");
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok) error->all(FLERR, "tropdem_deck finish: cannot rewrite {}/thermo.txt", dir);
 }

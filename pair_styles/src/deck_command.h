@@ -6,7 +6,9 @@
          of the FILEs (the decks' defaults and presets); an unknown name stops the run with an
          ERROR naming the closest known one, and a value that is not a number where the
          default is one stops it too. Called first thing by a deck, when the only variables
-         are the -var options of the command line (and the deck's own defaults).
+         are the -var options of the command line (and the deck's own defaults). Then the
+         options not given are defined: the lines of the FILE preset_<preset>.in first,
+         then those of the FILEs that are not presets
      tropdem_deck key VAR FILE name value [name value ...]
          VAR = 16 hex digits identifying the name/value list (numbers compared as numbers,
          so 1e5 and 100e3 are the same; a name written @name hashes the contents of the file
@@ -32,6 +34,16 @@
          finished run (DIR/summary.json) says so and exits 0; resume without DIR stops
      tropdem_deck state E P P0
          the state of a prepared sample: e <= 0 or |P/P0 - 1| > 0.5 stops with an ERROR
+     tropdem_deck run DIR yes|no OVERWRITE SAMPLE PREPARE|none
+         the start of a lab run in DIR (run_folder.h does the file work, rank 0): claim; a
+         fresh run (no) makes a missing SAMPLE by the input file PREPARE and removes an
+         earlier run's outputs; a resume (yes) picks the newest complete checkpoint (ckpt,
+         ckpt_step) and removes the rows and frames after it; rundir = DIR, log in DIR
+     tropdem_deck runkey DIR yes|no name value ...
+         the options that make the test: written to DIR/run.key (no), or compared with it
+         (yes: a difference stops with an ERROR naming what changed)
+     tropdem_deck finish DIR
+         DIR/thermo.txt with its first header line and every row once
 ------------------------------------------------------------------------- */
 #ifndef TROPDEM_DECK_COMMAND_H
 #define TROPDEM_DECK_COMMAND_H
@@ -56,6 +68,10 @@ class DeckCommand : public Command {
   void ranges(const std::string &);
   void claim(const std::string &, const std::string &, const std::string &);
   void state(const std::string &, const std::string &, const std::string &);
+  void run(const std::string &, const std::string &, const std::string &, const std::string &,
+           const std::string &);
+  void runkey(int, char **);
+  void finish(const std::string &);
   [[noreturn]] void stop(int, const std::string &);
 };
 
