@@ -6,7 +6,7 @@ Models (``MODELS``):
 - ``granular`` LAMMPS pair granular with the same physics: per type pair (= per size class)
   ``hooke K_n 0`` with K_n of Eq. 2 for the two class radii, ``tangential linear_history K_n 0
   0.4`` (K_s = K_n), ``rolling sds K_n 0 0.7`` (k_roll = K_s), zero damping -- the coarse law
-  exactly (tests/test_vs_pair_granular.py checks the trajectories agree);
+  exactly (tests/plugin/test_vs_pair_granular.py checks the trajectories agree);
 - ``hooke``    LAMMPS gran/hooke/history (no rolling resistance, one K_n for all pairs: that of
   two 4 mm spheres, K_t = K_n, μ 0.4, no damping): the cheapest history baseline;
 - ``mixture``  pair granular/tropdem, phase registry: a random 30 % of the touching pairs of

@@ -389,7 +389,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     w("- Models: **tropdem coarse** = `pair_style granular/tropdem phase coarse kinematics "
       "granular` (Table 2 coarse set); **pair granular** = `hooke K_n 0 tangential linear_history "
       "K_n 0 0.4 rolling sds K_n 0 0.7` per type pair, K_n from Eq. 2, zero damping (the same "
-      "physics: tests/test_vs_pair_granular.py); **gran/hooke/history** = one K_n (two 4 mm "
+      "physics: tests/plugin/test_vs_pair_granular.py); **gran/hooke/history** = one K_n (two 4 mm "
       "spheres) for every pair, K_t = K_n, μ = 0.4, no rolling resistance, no damping (the "
       "cheapest history style; its packing is softer for the large spheres, so its state "
       "differs); **tropdem mixture** = `phase registry`, every touching pair of the packing "

@@ -20,11 +20,11 @@
 # The tropdem build, the test logs and RESULT.txt land in build/engine/<version>/ of the clone.
 #
 # Environment: ENGINE_JOBS (default 2), ENGINE_NICE (default 10), ENGINE_PYTEST (pytest
-# selection, default: tests, the quick suite: -m "not slow"), ENGINE_RANKS (ranks of the deck
-# runs, default "1 2"), ENGINE_API_ONLY=1 (only compile the plugin's sources against the source
-# tree's headers: which API an older LAMMPS lacks), ENGINE_DEB_SUITES (Debian suites searched
-# for LAMMPS_DEB's source when apt has no deb-src for it, default "trixie sid"),
-# ENGINE_README=0 (leave the result block of docs/engines.md, or README.md, alone).
+# selection, default: tests, the quick suite: -m "not slow"; e.g. tests/plugin for the plugin's
+# tests alone), ENGINE_RANKS (ranks of the deck runs, default "1 2"), ENGINE_API_ONLY=1 (only
+# compile the plugin's sources against the source tree's headers: which API an older LAMMPS
+# lacks), ENGINE_DEB_SUITES (Debian suites searched for LAMMPS_DEB's source when apt has no
+# deb-src for it, default "trixie sid"), ENGINE_README=0 (leave the result block of docs/engines.md, or README.md, alone).
 set -euo pipefail
 for a in "$@"; do case "$a" in *=*) export "${a?}" ;; *) echo "usage: $0 [LAMMPS_SRC=...|LAMMPS_DEB=...]" >&2; exit 2 ;; esac; done
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -209,7 +209,7 @@ PLUGDIR="$OUT/tropdem"
 
 # --- the plugin tests with this lmp and Open MPI's mpirun ---------------------------------
 make -s all >/dev/null   # the .venv: pytest, numpy and the post-processor
-# the engine the tests use (tests/lmprun.py); no LD_LIBRARY_PATH: lmp finds liblammps itself
+# the engine the tests use (tests/helpers/lmprun.py); no LD_LIBRARY_PATH: lmp finds liblammps itself
 export TROPDEM_LMP="$LMP" TROPDEM_MPIRUN="$MPIRUN" TROPDEM_PLUGIN_PATH="$PLUGDIR" LAMMPS_PLUGIN_PATH="$PLUGDIR"
 # Open MPI refuses root without these; 2 ranks on 2 busy cores may need oversubscription
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1

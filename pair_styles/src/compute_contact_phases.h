@@ -2,7 +2,7 @@
    tropdem — compute contact/phases: global vector of contact-network quantities of
    pair_style granular/tropdem per phase, for thermo output and sample summaries.
    TROPDEM_PHASE_VALUES below is the one source of the vector's order, names and meanings:
-   the compute fills it by these indices, and tests/test_layouts.py checks the decks' c_ph[N]
+   the compute fills it by these indices, and tests/plugin/test_layouts.py checks the decks' c_ph[N]
    (thermo row, summaries) and the manual's table (doc/compute_contact_phases.md) against it.
    Computed from the pair's list and histories as they stand (the last force evaluation);
    both atoms of a contact must be in the group; each pair counted once over all ranks.

@@ -45,7 +45,7 @@ enum Phase { PHASE_NONE = 0, PHASE_COARSE = 1, PHASE_FINE = 2 };
 // One parameter set (coarse or fine). f0 = d0 = 0 means no attraction.
 // Table 2 of the seed paper (Mohamed et al. 2023): the default parameter sets. The one copy
 // in the code; decks/common/defaults.in and the pair's manual page are checked against it
-// (tests/test_layouts.py).
+// (tests/plugin/test_layouts.py).
 namespace table2 {
   constexpr double EMOD_COARSE = 370e6;    // Pa
   constexpr double KRATIO_COARSE = 1.0;

@@ -41,7 +41,7 @@ class FixTropdemCell : public Fix {
                                                "volume"};
   // the global vector (0-based; the manual's index and the decks' f_cell[N] are one more):
   // the layout the manual's table (doc/fix_tropdem_cell.md) and decks/common/cell_walls.in
-  // follow (tests/test_layouts.py checks them)
+  // follow (tests/plugin/test_layouts.py checks them)
   enum Output {
     OUT_WALL = 0,      // 0-5: wall positions xlo xhi ylo yhi zlo zhi (m)
     OUT_SIGMA = 6,     // 6-8: sigma_xx sigma_yy sigma_zz (Pa)

@@ -1,0 +1,1 @@
+"""Helpers shared by the tests: running LAMMPS (lmprun), packings, samples, run folders."""
