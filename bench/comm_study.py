@@ -4,7 +4,7 @@ grid, newton and load balance, measured in the deck itself.
 
     .venv/bin/python bench/comm_study.py [--sizes 5100 20000] [--steps 3000] [--repeats 3]
         [--cases 0 1 3]     # only these cases (indices into CASES; 0, the 1-rank run, first)
-    .venv/bin/python bench/comm_study.py --report   # bench/comm.md from the raw files
+    .venv/bin/python bench/comm_study.py --report   # the report's section from the raw files
 
 Each case runs `decks/triaxial_drained.in -var preset paper` (mixture, walls, I = 1e-4) on the
 same prepared sample for about --steps steps (a short `ea_max`; one thermo row and one frame, as
@@ -16,8 +16,10 @@ tables give ratios to the 1-rank run of the same repeat (median over the repeats
 period of the shared machine falls on all cases alike. Rank independence: the deck's end state
 (summary.json: q, p, ε_v, contact counts) against the 1-rank run.
 
-Writes bench/comm.md (included in bench/RESULTS.md by run_bench.py) and the raw numbers to
-bench/_packings/comm/comm_<time>.json.
+Writes the section "comm" of bench/RESULTS.md (bench/results.py) and the raw numbers to
+bench/_packings/comm/comm_<time>.json (git-ignored). The section has a table per size of each
+study run: those found in the raw files, and those of the section as last written whose raw
+files are not here. Notes on them: docs/performance.md.
 """
 from __future__ import annotations
 
@@ -26,6 +28,7 @@ import datetime as _dt
 import json
 import os
 import random
+import re
 import shutil
 import statistics
 import subprocess
@@ -37,6 +40,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 from lmp import run_lammps  # noqa: E402
+from results import RESULTS, section, write_section  # noqa: E402
 
 WORK = HERE / "_packings" / "comm"
 DECKS = ROOT / "decks"
@@ -55,7 +59,7 @@ CASES = [
     ("2 ranks, processors 1 1 2", 2, "processors 1 1 2", BASE_COMM, ""),
     ("2 ranks, balance shift", 2, "", BASE_COMM, "balance 1.0 shift xyz 20 1.01"),
     ("2 ranks, newton off + balance", 2, "newton off", BASE_COMM, "balance 1.0 shift xyz 20 1.01"),
-    # MPICH: a rank that polled once without progress sleeps (bench/oversubscription.md)
+    # MPICH: a rank that polled once without progress sleeps (docs/performance.md, "Oversubscription")
     ("2 ranks, MPICH throttle", 2, "", BASE_COMM, ""),
 ]
 ENV = {"2 ranks, MPICH throttle": {"MPIR_CVAR_CH4_PROGRESS_THROTTLE": "1",
@@ -132,13 +136,11 @@ def run_case(n: int, case, ea_max: float, decks: Path) -> dict:
 
 
 def nghost(text: str, key: str) -> float:
-    import re
     m = re.findall(rf"^{key}:\s+([\d.e+]+) ave\s+([\d.e+]+) max", text, re.M)
     return float(m[-1][1]) if m else float("nan")
 
 
 def grid(text: str) -> str:
-    import re
     m = re.findall(r"(\d+) by (\d+) by (\d+) MPI processor grid", text)
     return "x".join(m[-1]) if m else "?"
 
@@ -155,7 +157,7 @@ def main(argv=None) -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--cases", type=int, nargs="+", help="only these cases (indices into CASES)")
     ap.add_argument("--report", action="store_true",
-                    help="only write bench/comm.md from the raw files of earlier runs")
+                    help="only write the report's section from the raw files of earlier runs")
     args = ap.parse_args(argv)
     if args.report:
         report()
@@ -193,8 +195,26 @@ def main(argv=None) -> None:
     report()
 
 
+TITLE = re.compile(r"^\*\*N = (\d+)\*\* \(.*?(\d{4}-\d\d-\d\d \d\d:\d\d)", re.M)
+
+
+def table_blocks(text: str | None) -> dict[str, str]:
+    """The tables of a section as written ("**N = ..." title line -> the title and its table)."""
+    if not text:
+        return {}
+    starts = [m.start() for m in TITLE.finditer(text)] + [len(text)]
+    out = {}
+    for a, b in zip(starts, starts[1:]):
+        block = text[a:b].split("\n\n|", 1)
+        body = block[0] + ("\n\n|" + block[1].split("\n\n", 1)[0] if len(block) > 1 else "")
+        out[body.split("\n", 1)[0]] = body.rstrip() + "\n"
+    return out
+
+
 def report() -> None:
-    """bench/comm.md: a table for each size of each study run (raw files in bench/_packings/comm/)."""
+    """The section "comm": a table for each size of each study run (raw files in
+    bench/_packings/comm/; the tables of the section as last written are kept where their raw
+    files are missing)."""
     studies = []
     for f in sorted(WORK.glob("comm_*.json")):
         d = json.loads(f.read_text())
@@ -212,11 +232,13 @@ def report() -> None:
          "state (summary.json) against the 1-rank run of the first repeat: relative "
          "differences of q and p, difference of ε_v, change of the coarse + fine contact "
          "counts.\n"]
-    for n, d in sorted(studies, key=lambda x: (x[0], x[1]["t"][0])):
+    blocks = table_blocks(section("comm", RESULTS))
+    for n, d in studies:
+        T = []
         rows = {(m, lab): rs for m, lab, rs in d["rows"]}
         cases = d["cases"]
         base = rows[(n, cases[0])]
-        L += [f"**N = {n}** (`--steps {d['steps']} --repeats {d['repeats']}`, "
+        T += [f"**N = {n}** (`--steps {d['steps']} --repeats {d['repeats']}`, "
               f"{d['t'][0][:16].replace('T', ' ')}–{d['t'][1][11:16]} UTC, commit {d['commit']}, "
               f"load average {d['load'][0]} before, {d['load'][1]} after)\n",
               "| case | grid | loop (s) | speedup | %CPU | Pair | Comm | Modify | Neigh | "
@@ -232,16 +254,23 @@ def report() -> None:
             dv = e["ev"] - e0["ev"]
             dc = (e["contacts_coarse"] + e["contacts_fine"]
                   - e0["contacts_coarse"] - e0["contacts_fine"])
-            L.append(f"| {lab} | {rs[0]['grid']} | {med['loop']:.2f} | {sp:.2f} | "
+            T.append(f"| {lab} | {rs[0]['grid']} | {med['loop']:.2f} | {sp:.2f} | "
                      f"{med['cpu_pct']:.0f} | {med['Pair']:.2f} | {med['Comm']:.2f} | "
                      f"{med['Modify']:.2f} | {med['Neigh']:.2f} | {rs[0]['Nghost']:.0f} | "
                      f"{dq:.1e} | {dp:.1e} | {dv:+.1e} | {dc:+.0f} |")
-        L.append("")
-    note = HERE / "comm_notes.md"
-    if note.exists():
-        L.append(note.read_text().rstrip())
+        blocks[T[0].rstrip("\n")] = "\n".join(T) + "\n"
+    if not blocks:
+        print("no raw numbers and no section: nothing to write")
+        return
+
+    def order(title: str):
+        m = TITLE.match(title)
+        return (int(m.group(1)), m.group(2)) if m else (0, title)
+    L += [blocks[t] for t in sorted(blocks, key=order)]
+    L.append("Notes on these tables (hand-written): [docs/performance.md](../docs/performance.md"
+             "#two-ranks-at-paper-size-notes).\n")
     text = "\n".join(L) + "\n"
-    (HERE / "comm.md").write_text(text)
+    write_section("comm", text, RESULTS)
     print(text)
 
 

@@ -2,7 +2,8 @@
 user runs them, on 1 and 2 ranks; the paper-size runs of a campaign read from its logs; the
 projection for each figure group of the paper (workflow/config.yaml).
 
-Writes bench/decks.md, which run_bench.py includes in bench/RESULTS.md.
+Writes the section "decks" of bench/RESULTS.md (bench/results.py; the notes on these numbers
+are in docs/performance.md).
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ CONFIG = ROOT / "workflow" / "config.yaml"
 PAPER_RAW = HERE / "decks_paper.json"
 
 from lmp import run_lammps  # noqa: E402
+from results import RESULTS, section, write_section  # noqa: E402
 from tropdem_post.lammps_log import parse_log  # noqa: E402
 
 # (label, deck, variables); the lab decks use the sample the first entry prepares
@@ -205,11 +207,28 @@ def _deck_table(rows: list[dict], when: _dt.datetime, at: str, load0: str, load1
     return L + [""]
 
 
+CAMPAIGN = "**Paper size, measured in a campaign**"
+
+
+def campaign_block(text: str | None) -> str | None:
+    """The campaign table of a decks' section as written (its title up to the projection or the
+    notes), or None."""
+    i = text.find(CAMPAIGN) if text else -1
+    if i < 0:
+        return None
+    ends = [k for k in (text.find("**Projection for each figure group", i),
+                        text.find("Notes on these numbers", i)) if k > i]
+    return text[i:min(ends + [len(text)])].rstrip() + "\n"
+
+
 def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime, load0: str,
           load1: str, logdir: Path | None, campaign_note: str = "", proj=None,
-          at: str | None = None, kept: dict | None = None) -> None:
-    """bench/decks.md. kept: the raw numbers of an earlier paper-size measurement
-    (PAPER_RAW), shown in a table of their own when this run did not measure the paper decks."""
+          at: str | None = None, kept: dict | None = None,
+          kept_campaign: str | None = None) -> None:
+    """The decks' section of the report at path. kept: the raw numbers of an earlier paper-size
+    measurement (PAPER_RAW), shown in a table of their own when this run did not measure the
+    paper decks; kept_campaign: the campaign table as last written, kept when this run read no
+    campaign logs."""
     L = ["## Time to solution of the decks\n"]
     if measured:
         paper_too = " --decks-paper" if any(r["preset"] == "paper" for r in measured) else ""
@@ -236,6 +255,8 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
             L.append(f"| {c['name']} | {state} | {c['runs']} | {c['steps']} | {c['loop']:.0f} | "
                      f"{wall} | {ms} | {cms} | {c['mtime']:%H:%M} |")
         L.append("")
+    elif kept_campaign:
+        L.append(kept_campaign)
     paper = {r["label"]: r for r in measured if r["preset"] == "paper" and r["ranks"] == 1}
     keys = ("drained to 20 %, I = 1e-3", "prepare, target_e 0.71", "prepare")
     if all(k in paper for k in keys):
@@ -271,8 +292,9 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
                      f"{pe['cpu'] / 60:.1f} and {pcpu / 60:.1f} min per sample), i.e. the "
                      "projection for a machine without other work:\n")
             L += projection_table(dr["cpu"] / dr["steps"], pcpu, pe["cpu"])
-    text = "\n".join(L) + "\n"
-    path.write_text(text)
+    L.append("Notes on these numbers (hand-written): [docs/performance.md](../docs/performance.md#"
+             "the-decks-time-to-solution-notes).\n")
+    write_section("decks", "\n".join(L) + "\n", path)
 
 
 def main_decks(args, log=print) -> None:
@@ -298,23 +320,21 @@ def main_decks(args, log=print) -> None:
             log(f"raw numbers: {raw_path}")
     kept = json.loads(PAPER_RAW.read_text()) if PAPER_RAW.exists() else None
     logs = campaign(args.campaign_logs) if args.campaign_logs else []
-    out = HERE / "decks.md"
-    if args.campaign_only and out.exists():
+    out = getattr(args, "out", None) or RESULTS
+    old = section("decks", out)
+    if args.campaign_only and old is not None:
         # keep the measured table of the last run, refresh only the campaign part
-        old = out.read_text()
-        cut = old.find("**Paper size, measured in a campaign**")
-        keep = old[:cut] if cut >= 0 else old
+        cut = old.find(CAMPAIGN)
+        keep = old[:cut] if cut >= 0 else old.split("Notes on these numbers")[0]
         write([], logs, out, when, load0, loadavg(), args.campaign_logs,
               args.campaign_note or "", args.projection)
-        new = out.read_text().replace("## Time to solution of the decks\n\n", "", 1)
-        out.write_text(keep.rstrip() + "\n\n" + new)
+        new = section("decks", out).replace("## Time to solution of the decks\n\n", "", 1)
+        write_section("decks", keep.rstrip() + "\n\n" + new, out)
     else:
         write(measured, logs, out, when, load0, load_end, args.campaign_logs,
-              args.campaign_note or "", args.projection, at, kept)
-    notes = HERE / "decks_notes.md"
-    if notes.exists():
-        out.write_text(out.read_text().rstrip() + "\n\n" + notes.read_text())
-    log(f"written {out}")
+              args.campaign_note or "", args.projection, at, kept,
+              None if logs else campaign_block(old))
+    log(f"written the decks' section of {out}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """tropdem benchmarks: pair granular/tropdem against LAMMPS' pair granular with the same
 physics and against gran/hooke/history, on the same packings, and the decks' time to solution
-(bench/deck_times.py); writes bench/RESULTS.md.
+(bench/deck_times.py); writes their sections of bench/RESULTS.md (bench/results.py: each
+script rewrites only its own section).
 
     .venv/bin/python bench/run_bench.py            # full run (make bench): ~15 min on 2 cores
                                                    # (with the quick decks on 1 and 2 ranks)
@@ -10,13 +11,9 @@ physics and against gran/hooke/history, on the same packings, and the decks' tim
                                                    # builds them: ~45 min more, mostly N = 80 000)
     .venv/bin/python bench/run_bench.py --quick    # N = 5100 only, 3 repeats, 1-2 ranks, ~3 min
     .venv/bin/python bench/run_bench.py --decks [--decks-paper] [--campaign-logs DIR]
-        # only the decks' time to solution (bench/decks.md, bench/deck_times.py): the quick
+        # only the decks' time to solution (its section, bench/deck_times.py): the quick
         # decks on 1 and 2 ranks (also part of the full run unless --no-decks); the paper-size
         # ones with --decks-paper (hours); a campaign's logs read with --campaign-logs
-    .venv/bin/python bench/run_bench.py --includes-only
-        # only refresh, in the existing bench/RESULTS.md, the sections other scripts write:
-        # bench/decks.md (--decks), bench/timestep.md (bench/timestep_study.py), bench/oversubscription.md,
-        # bench/comm.md (bench/comm_study.py)
     .venv/bin/python bench/run_bench.py --ab v0=DIR v1=DIR [--sizes 5100]
         # the tropdem models with two or more builds of the plugin (directories that hold a
         # tropdemplugin.so), interleaved; pair granular as the reference. Writes
@@ -53,10 +50,10 @@ sys.path.insert(0, str(HERE))
 from cases import MODELS, SKIN, script  # noqa: E402
 from lmp import run_lammps  # noqa: E402
 from packing import PACK_DIR, PHI, make_packing, packing_path, read_packing  # noqa: E402
+from results import RESULTS, write_section  # noqa: E402
 from states import replicated_packing, settled_state  # noqa: E402
 
 ROOT = HERE.parent
-RESULTS = HERE / "RESULTS.md"
 RUN_DIR = PACK_DIR / "runs"
 RAW_DIR = PACK_DIR / "results"
 STEP_BUDGET = 1.0e7          # atom-steps per timed run (~2 s at 0.2 µs per atom-step)
@@ -347,15 +344,15 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     sizes = sorted({c.natoms for c in cases if c.group == "main"})
     L = []
     w = L.append
-    w("# tropdem benchmarks\n")
+    w("## Pair styles per step, MPI scaling, memory\n")
     w(f"Written by `bench/run_bench.py` on {t_end:%Y-%m-%d %H:%M} UTC, in "
       f"{(t_end - t_start).total_seconds() / 60:.1f} min. Command (from the repository root):\n")
     w(f"```\n{cmd}\n```\n")
     if getattr(args, "from_raw", None):
         again = " ".join(shlex.quote(a) for a in ["python", "bench/run_bench.py"] + sys.argv[1:])
-        w(f"This file was written again from that run's raw numbers (`{args.from_raw.name}`, "
+        w(f"This section was written again from that run's raw numbers (`{args.from_raw.name}`, "
           f"kept in `bench/_packings/results/`, git-ignored) with\n\n```\n{again}\n```\n")
-    w("## Machine\n")
+    w("### Machine\n")
     w("```")
     w(mach["cpu"])
     w(f"memory {mach['mem']}, {mach['os']}, Python {mach['python']}")
@@ -370,7 +367,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
       "The CPU-time columns (wall time × LAMMPS' %CPU of the section) remove most of it for one "
       "rank. 4 ranks on 2 cores are oversubscribed.\n")
 
-    w("## Set-up\n")
+    w("### Set-up\n")
     w(f"- Packings (`bench/packing.py`): periodic cube, solid fraction {PHI}, 8 size classes "
       "(atom types) with diameters log-spaced from 4 to 40 mm and equal solid mass per class "
       "(uniform % finer by mass in log D; number of spheres ∝ D⁻³), random cloud at φ = 0.30 "
@@ -399,7 +396,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
       "median [min–max] over the repeats. Ratios: of the medians, [min–max of the "
       "repeat-by-repeat ratios].\n")
 
-    w("### Settled states\n")
+    w("#### Settled states\n")
     w("| N | box (mm) | model | p (kPa) | contacts | coarse | fine | attraction-only | fine fraction |")
     w("|---|---|---|---|---|---|---|---|---|")
     for (model, dname), (p, info) in sorted(states.items(), key=lambda kv: (kv[1][1]["atoms"], kv[0][0])):
@@ -413,11 +410,11 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
           f"{info.get('gap', '–')} | {('%.2f' % info['fine_frac']) if 'fine_frac' in info else '–'} |")
     w("")
 
-    w("## Targets\n")
+    w("### Targets\n")
     L.extend(targets_table(cases, sizes))
     w("")
 
-    w("## 1 rank, `neighbor multi`: time per atom-step (µs)\n")
+    w("### 1 rank, `neighbor multi`: time per atom-step (µs)\n")
     w("| N | model | Pair | whole step | Pair (CPU time) | whole (CPU time) | Pair / granular | "
       "whole / granular | Pair / hooke | rebuilds | neighbours | %CPU |")
     w("|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -444,7 +441,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
 
     binc = [c for c in cases if c.group == "bin"]
     if binc:
-        w("## `neighbor bin` against `neighbor multi` (1 rank)\n")
+        w("### `neighbor bin` against `neighbor multi` (1 rank)\n")
         w("| N | model | Pair, bin | whole, bin | whole, multi | bin / multi (whole) | neighbours bin / multi |")
         w("|---|---|---|---|---|---|---|")
         for c in binc:
@@ -456,7 +453,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
 
     sc = [c for c in cases if c.group == "strong"]
     if sc:
-        w("## Strong scaling (same packing on 1, 2, 4 ranks)\n")
+        w("### Strong scaling (same packing on 1, 2, 4 ranks)\n")
         w("Time per step (ms, wall); speedup = 1-rank time / P-rank time (medians); Pair max/avg = "
           "load imbalance of the Pair section over the ranks; neighbours = the sum over the "
           "ranks (with tropdem's newton-off list a pair whose atoms are on two ranks is in both "
@@ -477,7 +474,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
         w("")
     wc = [c for c in cases if c.group == "weak"]
     if wc:
-        w("## Weak scaling (5100 spheres per rank: the 5100 packing replicated 1×, 2×, 4×)\n")
+        w("### Weak scaling (5100 spheres per rank: the 5100 packing replicated 1×, 2×, 4×)\n")
         w("| model | ranks | N | time per step (ms) | efficiency t(1)/t(P) | whole per atom-step × ranks (µs) |")
         w("|---|---|---|---|---|---|")
         for m in ("tropdem", "granular", "mixture"):
@@ -490,7 +487,7 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
                   f"{ratio(one, c, 'step_ms'):.2f} | {med(c, 'whole') * p:.3f} |")
         w("")
 
-    w("## Memory (1 rank)\n")
+    w("### Memory (1 rank)\n")
     w("Peak resident set size of the LAMMPS process (GNU time's %M; it includes ~35 MB of "
       "libraries). Per particle: the slope between the two largest N, which removes that "
       "constant part.\n")
@@ -509,49 +506,14 @@ def report(cases, states, args, mach, t_start, t_end, load0, load1, cmd) -> str:
     for extra in getattr(args, "also", None) or []:
         d2, c2, _ = load_raw(extra)
         s2 = sorted({c.natoms for c in c2 if c.group == "main"})
-        w(f"## The targets in another full run ({d2['times'][0][:16].replace('T', ' ')} UTC, "
+        w(f"### The targets in another full run ({d2['times'][0][:16].replace('T', ' ')} UTC, "
           f"load average before/after {d2['loads'][0]} / {d2['loads'][1]})\n")
         w("Same command, same build of the hot loop, a busier machine: how much the shared "
           "machine moves the numbers, the MPI ones above all.\n")
         L.extend(targets_table(c2, s2))
         w("")
 
-    opt = HERE / "optimisations.md"
-    if opt.exists():
-        w(opt.read_text().rstrip() + "\n")
-    L.extend(included_sections())
     return "\n".join(L) + "\n"
-
-
-# sections written by other scripts (bench/timestep_study.py) or by hand, kept between markers
-# so that `--includes-only` can refresh them in an existing RESULTS.md without a bench run
-INCLUDES = ("decks.md", "targets_tts.md", "timestep.md", "oversubscription.md", "comm.md")
-
-
-def included_block(name: str) -> str:
-    path = HERE / name
-    if not path.exists():
-        return ""
-    return (f"<!-- include bench/{name} -->\n" + path.read_text().rstrip() + "\n"
-            f"<!-- end bench/{name} -->\n")
-
-
-def included_sections() -> list[str]:
-    return [b for b in (included_block(n) for n in INCLUDES) if b]
-
-
-def refresh_includes(path: Path) -> None:
-    """Replace (or append) the included sections of an existing report."""
-    text = path.read_text()
-    for name in INCLUDES:
-        block = included_block(name)
-        m = re.search(rf"<!-- include bench/{re.escape(name)} -->\n.*?<!-- end bench/{re.escape(name)} -->\n",
-                      text, re.S)
-        if m and block:
-            text = text[:m.start()] + block + text[m.end():]
-        elif block:
-            text = text.rstrip("\n") + "\n\n" + block
-    path.write_text(text)
 
 
 # ------------------------------------------------------------------------------------------
@@ -603,23 +565,21 @@ def main(argv=None) -> None:
     ap.add_argument("--no-mpi", action="store_true", help="skip the 2- and 4-rank runs")
     ap.add_argument("--ab", nargs="+", metavar="LABEL=DIR",
                     help="compare plugin builds (directories holding tropdemplugin.so)")
-    ap.add_argument("--out", type=Path, default=RESULTS)
+    ap.add_argument("--out", type=Path, default=RESULTS,
+                    help="the report whose sections are written (default bench/RESULTS.md)")
     ap.add_argument("--from-raw", type=Path, metavar="JSON",
                     help="only write the report from the raw results of an earlier run")
     ap.add_argument("--also", type=Path, nargs="+", metavar="JSON",
                     help="with --from-raw: add the targets table of other runs' raw results")
-    ap.add_argument("--includes-only", action="store_true",
-                    help="only refresh the included sections (bench/timestep.md, "
-                         "bench/oversubscription.md) in the existing report")
     ap.add_argument("--decks", action="store_true",
-                    help="only the decks' time to solution (bench/decks.md): the quick preset's "
-                         "decks on 1 and 2 ranks (~2 min); then refresh the included sections")
+                    help="only the decks' time to solution (its section of the report): the quick "
+                         "preset's decks on 1 and 2 ranks (~2 min)")
     ap.add_argument("--decks-paper", action="store_true",
                     help="with --decks: the paper-size decks too (prepare with and without "
                          "target_e, drained at I = 1e-3 and 1e-4, one cyclic cycle) on 1 and 2 "
                          "ranks: many hours")
     ap.add_argument("--decks-raw", type=Path, metavar="JSON",
-                    help="with --decks: run nothing, write bench/decks.md from the raw numbers "
+                    help="with --decks: run nothing, write the decks' section from the raw numbers "
                          "of an earlier --decks run (bench/_packings/decks/decks_<time>.json)")
     ap.add_argument("--no-decks", action="store_true", help="full run without the deck times")
     ap.add_argument("--campaign-logs", type=Path, metavar="DIR",
@@ -628,7 +588,7 @@ def main(argv=None) -> None:
     ap.add_argument("--campaign-note", default="", help="text after the campaign table's title")
     ap.add_argument("--campaign-only", action="store_true",
                     help="with --decks --campaign-logs: run nothing, keep the measured table "
-                         "of bench/decks.md and refresh its campaign part")
+                         "of the decks' section and refresh its campaign part")
     ap.add_argument("--projection", nargs=3, type=Path, metavar=("DRAINED", "PREP_E", "PREP"),
                     help="with --decks: project each figure group from these LAMMPS screen "
                          "outputs (a paper-size drained test, a preparation with target_e, one "
@@ -637,12 +597,6 @@ def main(argv=None) -> None:
     if args.decks:
         from deck_times import main_decks
         main_decks(args, log=log)
-        if args.out.exists():
-            refresh_includes(args.out)
-        return
-    if args.includes_only:
-        refresh_includes(args.out)
-        log(f"refreshed the included sections of {args.out}")
         return
     RUN_DIR.mkdir(parents=True, exist_ok=True)
     if args.ab:
@@ -653,8 +607,8 @@ def main(argv=None) -> None:
         t = [_dt.datetime.fromisoformat(x) for x in d["times"]]
         text = report(cases, states, args, d["machine"], t[0], t[1], d["loads"][0], d["loads"][1],
                       d["cmd"])
-        args.out.write_text(text)
-        log(f"written {args.out} from {args.from_raw}")
+        write_section("bench", text, args.out)
+        log(f"written the bench section of {args.out} from {args.from_raw}")
         return
     cmd = " ".join(shlex.quote(a) for a in ["python", "bench/run_bench.py"] + sys.argv[1:])
     t_start = _dt.datetime.utcnow()
@@ -679,8 +633,8 @@ def main(argv=None) -> None:
         {"key": c.key, "model": c.model, "natoms": c.natoms, "nprocs": c.nprocs, "neigh": c.neigh,
          "group": c.group, "state": str(c.state), "results": c.results} for c in cases]}, indent=1))
     text = report(cases, states, args, mach, t_start, t_end, load0, load1, cmd)
-    args.out.write_text(text)
-    log(f"written {args.out} (raw numbers: {raw})")
+    write_section("bench", text, args.out)
+    log(f"written the bench section of {args.out} (raw numbers: {raw})")
 
 
 if __name__ == "__main__":

@@ -16,11 +16,12 @@ launcher and reads their outputs with tropdem_post, for a list of factors:
 
     .venv/bin/python bench/timestep_study.py --level quick     # ~1 min
     .venv/bin/python bench/timestep_study.py --level paper     # N = 5100, I = 1e-3, to 5 %: ~30 min
-    .venv/bin/python bench/timestep_study.py --report          # only write bench/timestep.md
+    .venv/bin/python bench/timestep_study.py --report          # only write the report's section
 
-Each level's numbers go to bench/_packings/timestep/<level>.json (git-ignored); the report
-bench/timestep.md is written from every level found there and is included in bench/RESULTS.md
-by bench/run_bench.py.
+Each level's numbers go to bench/_packings/timestep/<level>.json (git-ignored); the section
+"timestep" of bench/RESULTS.md (bench/results.py) is written from every level found there; a
+level without its numbers here keeps its table as last written. What the columns mean and the
+choice made from them: docs/performance.md.
 """
 from __future__ import annotations
 
@@ -38,6 +39,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from lmp import LammpsError, run_lammps  # noqa: E402
+from results import RESULTS, section, write_section  # noqa: E402
 
 import tropdem_post as tp  # noqa: E402
 from tropdem_post.thermo import read_thermo  # noqa: E402
@@ -45,7 +47,6 @@ from tropdem_post.thermo import read_thermo  # noqa: E402
 ROOT = HERE.parent
 DECKS = ROOT / "decks"
 WORK = HERE / "_packings" / "timestep"
-REPORT = HERE / "timestep.md"
 REF = 0.2
 PERTURB = 1e-6
 SEED_A, SEED_B = 12345, 54321
@@ -238,23 +239,30 @@ def level_table(d: dict) -> list[str]:
     return L
 
 
-def report() -> str:
+def kept_level(level: str, old: str | None) -> str | None:
+    """A level's block ("**level** (" up to the next level's) in the section as last written."""
+    i = old.find(f"**{level}** (") if old else -1
+    if i < 0:
+        return None
+    ends = [e for e in (old.find(f"**{o}** (", i + 1) for o in LEVELS if o != level) if e > i]
+    return old[i:min(ends + [len(old)])].rstrip() + "\n"
+
+
+def report(old: str | None = None) -> str:
+    """The section: each level's tables from its raw numbers, else as in old (the section as
+    last written), else "not run"."""
     L = ["## Time step\n",
          "Written by `bench/timestep_study.py --level quick paper` (raw numbers in "
-         "`bench/_packings/timestep/`).\n"]
-    intro = HERE / "timestep_intro.md"
-    if intro.exists():
-        L.append(intro.read_text().rstrip() + "\n")
+         "`bench/_packings/timestep/`). dt = dtfactor r_min √(8ρ/(3 E_max)); what the columns "
+         "mean and the factors chosen from them: [docs/performance.md](../docs/performance.md"
+         "#time-step).\n"]
     for level in ("quick", "paper"):
         p = WORK / f"{level}.json"
         if p.exists():
             L.extend(level_table(json.loads(p.read_text())))
             L.append("")
         else:
-            L.append(f"**{level}**: not run.\n")
-    concl = HERE / "timestep_choice.md"
-    if concl.exists():
-        L.append(concl.read_text().rstrip() + "\n")
+            L.append(kept_level(level, old) or f"**{level}** (not run).\n")
     return "\n".join(L) + "\n"
 
 
@@ -262,7 +270,7 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--level", choices=sorted(LEVELS), nargs="+", default=[])
     ap.add_argument("--factors", type=float, nargs="+", help="override the level's factors")
-    ap.add_argument("--report", action="store_true", help="only write bench/timestep.md")
+    ap.add_argument("--report", action="store_true", help="only write the report's section")
     args = ap.parse_args(argv)
     for level in args.level:
         if args.factors:
@@ -275,8 +283,8 @@ def main(argv=None) -> None:
             for r in d["tests"]:
                 r["cmp"] = compare(r, d["tests"][0])
             path.write_text(json.dumps(d))
-    REPORT.write_text(report())
-    log(f"written {REPORT}")
+    write_section("timestep", report(section("timestep", RESULTS)), RESULTS)
+    log(f"written the timestep section of {RESULTS}")
 
 
 if __name__ == "__main__":

@@ -50,7 +50,7 @@ def test_projection_from_measured_decks_scales_with_the_step_cost(tmp_path):
     title = "**Projection for each figure group from the decks measured above**"
     hours = []
     for step_ms in (10.0, 20.0):    # large enough for the table's 0.1 h rounding
-        out = tmp_path / f"decks_{step_ms}.md"
+        out = tmp_path / f"RESULTS_{step_ms}.md"
         deck_times.write(_measured(step_ms, 0.0, 0.0), [], out, when, "0 0 0", "0 0 0", None,
                          at="abc1234")
         text = out.read_text()
@@ -59,7 +59,7 @@ def test_projection_from_measured_decks_scales_with_the_step_cost(tmp_path):
     # no preparation time: the total is steps x cost per step, so twice the cost, twice the hours
     assert hours[0] > 0 and hours[1] == pytest.approx(2 * hours[0], rel=0.02)
     # without the paper-size rows there is nothing to project from
-    out = tmp_path / "quick.md"
+    out = tmp_path / "RESULTS_quick.md"
     deck_times.write([dict(r, preset="quick") for r in _measured(1.0, 0, 0)], [], out, when,
                      "0 0 0", "0 0 0", None)
     assert title not in out.read_text()
@@ -69,13 +69,13 @@ def test_decks_raw_round_trip_runs_nothing(tmp_path, monkeypatch):
     raw = tmp_path / "decks.json"
     raw.write_text(json.dumps({"when": "2026-12-15T22:34:04", "load0": "1 1 1", "load1": "2 2 2",
                                "commit": "abc1234", "measured": _measured(1.18, 108.0, 782.0)}))
-    monkeypatch.setattr(deck_times, "HERE", tmp_path)
+    monkeypatch.setattr(deck_times, "RESULTS", tmp_path / "RESULTS.md")
     monkeypatch.setattr(deck_times, "PAPER_RAW", tmp_path / "none.json")
     monkeypatch.setattr(deck_times, "measure", lambda *a, **k: pytest.fail("ran the decks"))
     args = argparse.Namespace(decks_raw=raw, decks_paper=True, campaign_only=False,
                               campaign_logs=None, campaign_note="", projection=None)
     deck_times.main_decks(args, log=lambda *_: None)
-    text = (tmp_path / "decks.md").read_text()
+    text = deck_times.section("decks", tmp_path / "RESULTS.md")
     assert "2026-12-15 22:34 UTC, commit abc1234" in text
     assert "1.18 ms per step" in text and "13.0 min per sample prepared with target_e" in text
 
@@ -86,7 +86,7 @@ def test_a_run_without_the_paper_decks_keeps_their_table(tmp_path, monkeypatch):
     kept.write_text(json.dumps({"when": "2026-12-15T22:34:04", "load0": "1 1 1", "load1": "2 2 2",
                                 "commit": "abc1234", "measured": _measured(1.18, 108.0, 782.0)}))
     quick = [dict(r, preset="quick", label=f"quick {i}") for i, r in enumerate(_measured(1, 1, 1))]
-    monkeypatch.setattr(deck_times, "HERE", tmp_path)
+    monkeypatch.setattr(deck_times, "RESULTS", tmp_path / "RESULTS.md")
     monkeypatch.setattr(deck_times, "ROOT", tmp_path)
     monkeypatch.setattr(deck_times, "WORK", tmp_path / "work")
     monkeypatch.setattr(deck_times, "PAPER_RAW", kept)
@@ -94,8 +94,36 @@ def test_a_run_without_the_paper_decks_keeps_their_table(tmp_path, monkeypatch):
     args = argparse.Namespace(decks_raw=None, decks_paper=False, campaign_only=False,
                               campaign_logs=None, campaign_note="", projection=None)
     deck_times.main_decks(args, log=lambda *_: None)
-    text = (tmp_path / "decks.md").read_text()
+    text = deck_times.section("decks", tmp_path / "RESULTS.md")
     assert "| quick | quick 0 |" in text
     assert "| paper | drained to 20 %, I = 1e-3 | 1 | 100000 | 118.0 |" in text
     assert "commit abc1234" in text and "1.18 ms per step" in text
     assert json.loads(kept.read_text())["commit"] == "abc1234"    # not overwritten
+
+
+def test_a_run_without_campaign_logs_keeps_the_campaign_table(tmp_path, monkeypatch):
+    """The campaign's logs are read once (they are not kept): a later --decks run without
+    --campaign-logs keeps the table as written, and only that run's own rows change."""
+    out = tmp_path / "RESULTS.md"
+    log = tmp_path / "logs" / "drained.out"
+    log.parent.mkdir()
+    log.write_text("LAMMPS (22 Jul 2025 - Update 4)\n   Step          Time\n         0   0\n"
+                   "       100   0.001\nLoop time of 12.5 on 1 procs for 100 steps with 5100 atoms\n"
+                   "\n98.0% CPU use with 1 MPI tasks x 1 OpenMP threads\nTotal wall time: 0:00:13\n")
+    monkeypatch.setattr(deck_times, "RESULTS", out)
+    monkeypatch.setattr(deck_times, "WORK", tmp_path / "work")
+    monkeypatch.setattr(deck_times, "PAPER_RAW", tmp_path / "none.json")
+    first = [dict(r, preset="quick", label="first") for r in _measured(1, 1, 1)[:1]]
+    second = [dict(r, preset="quick", label="second") for r in _measured(1, 1, 1)[:1]]
+    args = argparse.Namespace(decks_raw=None, decks_paper=False, campaign_only=False,
+                              campaign_logs=log.parent, campaign_note="", projection=None)
+    monkeypatch.setattr(deck_times, "measure", lambda *a, **k: first)
+    deck_times.main_decks(args, log=lambda *_: None)
+    table = deck_times.campaign_block(deck_times.section("decks", out))
+    assert table and "| drained | yes | 1 | 100 | 12 |" in table
+    monkeypatch.setattr(deck_times, "measure", lambda *a, **k: second)
+    deck_times.main_decks(argparse.Namespace(**dict(vars(args), campaign_logs=None)),
+                          log=lambda *_: None)
+    text = deck_times.section("decks", out)
+    assert "| quick | second |" in text and "| quick | first |" not in text
+    assert deck_times.campaign_block(text) == table
