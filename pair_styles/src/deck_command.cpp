@@ -118,7 +118,7 @@ const Option OPTIONS[] = {
   {"inertial", "all", REAL, 0, 1e-2, true, false, "", "WARNING above 1e-3 given with -var", "quasi-static below 1e-3; above 1e-2 the stresses are rate effects (5: q = 24.8 MPa)"},
   {"rate_floor", "all", REAL, 0, 1, true, false, "", "", "the slowest strain rate, x the rate at p0"},
   {"ramp", "all", REAL, 0, INF, false, false, "", "", "transit times"},
-  {"dtfactor", "all", REAL, 0, 0.5, true, false, "", "unless -var dt_unstable yes", "the stable limit of the time-step study (bench/timestep.md: unstable from 0.6)"},
+  {"dtfactor", "all", REAL, 0, 0.5, true, false, "", "unless -var dt_unstable yes", "the stable limit of the time-step study (docs/performance.md, Time step: unstable from 0.6)"},
   {"dtfactor_prep", "all", REAL, 0, 0.5, true, false, "", "unless -var dt_unstable yes", "as dtfactor"},
   {"skin", "all", REAL, 0, INF, true, false, "", "> d0", "m"},
   {"seed", "all", INT, 1, INF, false, false, "", "", ""},

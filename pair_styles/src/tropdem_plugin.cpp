@@ -91,7 +91,7 @@ const Entry entries[] = {
 };
 
 // MPICH's ranks busy-poll while they wait for a message, so more ranks on a node than cores
-// it may use run many times slower (bench/RESULTS.md, "Oversubscription"). Cores of a node:
+// it may use run many times slower (docs/performance.md, "Oversubscription"). Cores of a node:
 // the union of its ranks' affinity masks (sysconf if the mask is unavailable).
 void warn_oversubscription(LAMMPS *lmp)
 {

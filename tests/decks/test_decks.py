@@ -98,7 +98,7 @@ def test_drained_keeps_sigma3(runs):
     assert t["ea"].max() == pytest.approx(0.05, rel=0.02)
     # the PFC servo corrects a fixed fraction of the force error per step, so its lag grows
     # with strain rate x dt: at the quick preset's I = 2e-3, 2.7 % at dtfactor 0.2 and 4.3 % at
-    # 0.4 (bench/timestep.md; the paper's I = 1e-4 is 20 times slower)
+    # 0.4 (bench/RESULTS.md, "Time step"; the paper's I = 1e-4 is 20 times slower)
     for s in ("sxx", "syy"):
         assert np.abs(t[s][late] / 1e5 - 1).max() < 0.05, s
     assert t["q"].max() > 2e4

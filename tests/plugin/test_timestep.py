@@ -162,7 +162,7 @@ def test_packing_energy_at_deck_step(tmp_path):
 
 def test_packing_energy_check_fails_above_the_limit(tmp_path):
     """The same check at dtfactor 0.7 (past this lattice's stability limit, between 0.5 and
-    0.6 measured, bench/timestep.md): the energy is not kept."""
+    0.6 measured, bench/RESULTS.md, "Time step"): the energy is not kept."""
     energy, shadow, ke0, slides = lattice_run(tmp_path, 0.7, nsteps=5000)
     h = energy - shadow
     assert np.max(np.abs(h - h[0])) > 1.0 * ke0
