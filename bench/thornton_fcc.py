@@ -29,6 +29,7 @@ import tempfile
 from pathlib import Path
 
 from tropdem_plugin.launch import lammps_command
+from tropdem_post.lammps_log import parse_log
 
 HERE = Path(__file__).resolve().parent
 LMP = Path(sys.executable).parent / "lmp"
@@ -139,46 +140,9 @@ def natoms(cell: str, n: int) -> int:
 
 
 def parse_last_run(log: str) -> dict[str, list[float]]:
-    lines = log.splitlines()
-    start = max(k for k, ln in enumerate(lines) if ln.split()[:1] == ["Step"])
-    names = lines[start].split()
-    cols = {c: [] for c in names}
-    for ln in lines[start + 1:]:
-        if ln.startswith("Loop time"):
-            break
-        parts = ln.split()
-        if len(parts) != len(names):
-            continue
-        try:
-            vals = [float(x) for x in parts]
-        except ValueError:
-            continue
-        for c, v in zip(names, vals):
-            cols[c].append(v)
-    return cols
-
-
-def run(cell: str, n: int, mu: float, workdir: Path | None = None, **kw) -> dict:
-    """Run one case; returns peak sigma1/sigma3, the axial strain at the peak, the number of
-    spheres and the closed form."""
-    tmp = None
-    if workdir is None:
-        tmp = tempfile.TemporaryDirectory()
-        workdir = Path(tmp.name)
-    workdir.mkdir(parents=True, exist_ok=True)
-    (workdir / "in.fcc").write_text(script(cell, n, mu, **kw))
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    proc = subprocess.run(lammps_command(["-in", "in.fcc", "-log", "log.lammps", "-nocite",
-                                          "-screen", "none"], bin_dir=LMP.parent), cwd=workdir, env=env, text=True,
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    log = (workdir / "log.lammps").read_text() if (workdir / "log.lammps").exists() else ""
-    if proc.returncode != 0:
-        err = [ln for ln in (log + proc.stdout).splitlines() if "ERROR" in ln]
-        raise RuntimeError(f"{cell} n={n} mu={mu}: lmp exited {proc.returncode}: {err[:2]}")
-    out = result(cell, n, mu, log)
-    if tmp is not None:
-        tmp.cleanup()
-    return out
+    """The thermo columns of a log's last run (tropdem_post.lammps_log, the one log reader)."""
+    t = parse_log(log).thermo_blocks()[-1]
+    return {c: t[c].tolist() for c in t.columns}
 
 
 def result(cell: str, n: int, mu: float, log: str) -> dict:
