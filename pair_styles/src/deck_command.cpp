@@ -3,8 +3,10 @@
 ------------------------------------------------------------------------- */
 #include "deck_command.h"
 
+#include "grading.h"
 #include "run_folder.h"
 
+#include "atom.h"
 #include "comm.h"
 #include "error.h"
 #include "lammps.h"
@@ -315,11 +317,13 @@ void DeckCommand::command(int narg, char **arg)
     runkey(narg - 1, arg + 1);
   else if (what == "finish" && narg == 2)
     finish(arg[1]);
+  else if (what == "grains" && narg == 1)
+    grains();
   else
     error->all(FLERR, "tropdem_deck: unknown or incomplete sub-command {} (expected options, "
                "key VAR FILE name value ..., lock BASE, unlock BASE, check TEST, ranges FILE, "
                "claim DIR new|resume yes|no, state E P P0, run DIR yes|no yes|no SAMPLE "
-               "PREPARE|none, runkey DIR yes|no name value ... or finish DIR)", what);
+               "PREPARE|none, runkey DIR yes|no name value ..., finish DIR or grains)", what);
 }
 
 void DeckCommand::options(int narg, char **arg)
@@ -728,6 +732,29 @@ void DeckCommand::state(const std::string &e, const std::string &p, const std::s
                         "-var comp_max, or check the cell and p0)", p, p0));
 }
 
+// d50 (by mass, the packing command's definition: grading.h) and the smallest radius of the
+// spheres present, as the internal variables tropdem_d50 and tropdem_rmin (m): a lab deck takes
+// them from the sample it read, so no file of the preparation is an include of the lab decks
+void DeckCommand::grains()
+{
+  if (!atom->radius_flag) error->all(FLERR, "tropdem_deck grains: the atom style has no radius");
+  const int n = atom->nlocal;
+  std::vector<double> local(atom->radius, atom->radius + n);
+  int nprocs = comm->nprocs;
+  std::vector<int> counts(nprocs), offsets(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int i = 1; i < nprocs; ++i) offsets[i] = offsets[i - 1] + counts[i - 1];
+  std::vector<double> r(offsets.back() + counts.back());
+  if (r.empty()) error->all(FLERR, "tropdem_deck grains: no atoms (read the sample first)");
+  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, r.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                 world);
+  std::vector<double> d(r.size());
+  for (size_t i = 0; i < r.size(); ++i) d[i] = 2.0 * r[i];
+  const double rmin = *std::min_element(r.begin(), r.end());
+  input->variable->set(fmt::format("tropdem_d50 internal {:.17g}", tropdem::d50_by_mass(d)));
+  input->variable->set(fmt::format("tropdem_rmin internal {:.17g}", rmin));
+}
+
 namespace {
 
 // rank 0's text on every rank
@@ -761,9 +788,6 @@ void DeckCommand::run(const std::string &dir, const std::string &resume,
     stop(2, fmt::format("ERROR: -var sample {}: {} does not exist (prepare it with "
                         "decks/prepare.in -var sample {}, or leave -var sample out to have the "
                         "default one prepared)", sname, sample, sname));
-  if (!there && resume == "yes")
-    stop(2, fmt::format("ERROR: -var resume yes: the sample of run {}, {}, does not exist (its "
-                        "d50 and r_min are in its .vars file)", name, sample));
   claim(dir, resume == "yes" ? "resume" : "new", overwrite);
   Variable *var = input->variable;
   if (resume == "no") {

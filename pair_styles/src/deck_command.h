@@ -44,6 +44,9 @@
          (yes: a difference stops with an ERROR naming what changed)
      tropdem_deck finish DIR
          DIR/thermo.txt with its first header line and every row once
+     tropdem_deck grains
+         d50 by mass and the smallest radius of the spheres present: internal variables
+         tropdem_d50, tropdem_rmin (m)
 ------------------------------------------------------------------------- */
 #ifndef TROPDEM_DECK_COMMAND_H
 #define TROPDEM_DECK_COMMAND_H
@@ -72,6 +75,7 @@ class DeckCommand : public Command {
            const std::string &);
   void runkey(int, char **);
   void finish(const std::string &);
+  void grains();
   [[noreturn]] void stop(int, const std::string &);
 };
 
