@@ -1,4 +1,12 @@
-"""The drained comparison of validation/skeleton.md (issue 26, item 4) as Markdown tables.
+"""The tables of validation/skeleton.md (issue 26): the mixture samples (item 3) and the drained
+comparison (item 4), as Markdown.
+
+Samples (--samples): per sample and seed of SAMPLES, from its summary (runs/<preset>/samples/
+<sample>[_s<seed>].json, written by decks/prepare.in): e, fine share of the contacts, Z_m per
+phase, the coarse contacts' share of p (share_p_coarse), rattlers, fabric anisotropy A,
+registry pairs, the compaction friction the search found.
+
+Drained comparison:
 
 Reads the workflow's run folders (validation/claims.py ConfigRun: the thermo rows through
 tropdem_post) and prints, for each registry rule and variant present, q at εa = 1, 5, 10, 20 %
@@ -7,6 +15,7 @@ q of the coarse ball–ball contacts over that of all ball–ball contacts) at 1
 Missing runs are listed as "not run". Compression positive, q = σ1 − σ3.
 
     python validation/skeleton_table.py RUNS_DIR [--level fast] [--seed 12345 ...]
+    python validation/skeleton_table.py RUNS_DIR --samples [--seed 12345 777 4242]
 
 RUNS_DIR is the workflow's runs/<preset> folder (e.g. runs/paper).
 """
@@ -40,6 +49,10 @@ ROWS = (
 )
 
 
+# (sample of the config, registry rule) of the samples table
+SAMPLES = (("mix_e071", "extents"), ("mix_e071_touched", "touched"))
+
+
 def _f(x: float, fmt: str) -> str:
     return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, fmt)
 
@@ -67,13 +80,37 @@ def table(runs_dir: Path, cfg: dict, level: str, seed: int) -> str:
     return "\n".join(lines)
 
 
+def samples_table(runs_dir: Path, cfg: dict, seeds: list[int]) -> str:
+    """One row per sample of SAMPLES and seed; a missing summary reads 'not prepared'."""
+    lines = ["| sample | registry | seed | e | fine share (%) | Z_m coarse / fine | coarse share of p "
+             "| rattlers | A | registry pairs | μ_comp |", "|" + "---|" * 11]
+    for key, rule in SAMPLES:
+        for seed in seeds:
+            name = key + C.seed_suffix(cfg, seed)
+            s = C.read_sample(runs_dir, name)
+            if s is None:
+                cells = ["not prepared"] + [""] * 7
+            else:
+                cells = [_f(s["e"], ".3f"), _f(100 * s["fine_fraction"], ".1f"),
+                         f"{_f(s['Zm_coarse'], '.2f')} / {_f(s['Zm_fine'], '.2f')}",
+                         _f(s["share_p_coarse"], ".2f"), str(int(s["rattlers"])), _f(s["A"], ".4f"),
+                         str(int(s["registry_pairs"])), _f(s["mu_comp"], ".4f")]
+            lines.append("| " + " | ".join([name, rule, str(seed)] + cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs_dir", type=Path, help="the workflow's runs/<preset> folder")
     ap.add_argument("--level", default="fast")
     ap.add_argument("--seed", type=int, nargs="*", help="seeds (default: the config's first)")
+    ap.add_argument("--samples", action="store_true",
+                    help="the samples table (item 3) over the seeds instead")
     a = ap.parse_args(argv)
     cfg = yaml.safe_load(CONFIG.read_text())
+    if a.samples:
+        print(samples_table(a.runs_dir, cfg, a.seed or C.seed_values(cfg)))
+        return 0
     for seed in a.seed or [C.seed_values(cfg)[0]]:
         print(f"\nSeed {seed}, level {a.level}, {a.runs_dir}:\n")
         print(table(a.runs_dir, cfg, a.level, seed))
