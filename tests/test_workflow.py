@@ -43,7 +43,8 @@ def job_counts(out: str) -> dict[str, int]:
 def expected(groups: list[str], level: str = "fast") -> dict[str, int]:
     """Jobs of the groups, counted from the config and the claims table (distinct samples and
     runs on each seed of their group: a run's sample, the claims' runs and samples, and the
-    mixture whose compaction friction a pure sample uses); tables: the figures' runs, first seed."""
+    mixture whose compaction friction a pure sample uses); tables: the figures' runs on each
+    seed of their group (a seeded group's figures are the seeds' bands)."""
     runs, samples = set(), set()
     for g in groups:
         rs, ss = claims.group_items(CONFIG, g)
@@ -52,7 +53,8 @@ def expected(groups: list[str], level: str = "fast") -> dict[str, int]:
             samples |= {(s, seed) for s in ss}
     samples |= {(CONFIG["samples"][s]["compaction_of"], seed) for s, seed in samples
                 if "compaction_of" in CONFIG["samples"][s]}
-    figured = {r for g in groups for r in CONFIG["groups"][g]["runs"]}
+    figured = {(r, seed) for g in groups for r in CONFIG["groups"][g]["runs"]
+               for seed in claims.group_seeds(CONFIG, level, g)}
     return {"sample": len(samples), "lab": len(runs), "table": len(figured),
             "figures": len(groups), "section": len(groups)}
 
@@ -248,10 +250,12 @@ def test_quick_cyclic_group_end_to_end(tmp_path):
     sec = (out / "sections" / "fig19.md").read_text()
     assert sec in rep and "Quick level" in rep
     assert len(verdicts(sec)) == 3 and "not run" not in verdicts(sec)
-    figs = [tmp_path / ln.split("\t")[0] for ln in (out / "fig19" / "figures.txt").read_text().splitlines()]
+    shown = out / report.SHOWN / "fig19"                         # the figures the report shows
+    figs = [tmp_path / ln.split("\t")[0] for ln in (shown / "figures.txt").read_text().splitlines()]
     assert len(figs) == 3 and all(Path(f).read_bytes()[:4] == b"\x89PNG" for f in figs)
+    assert sorted(p.name for p in shown.glob("*.png")) == sorted(Path(f).name for f in figs)
     for f in figs:                                              # linked from the report
-        assert f"fig19/plots/{Path(f).name}" in rep
+        assert f"]({report.SHOWN}/fig19/{Path(f).name})" in rep
     # p'/p0 at the end of each run, from its own thermo table
     for key in CONFIG["groups"]["19"]["runs"]:
         t = np.loadtxt(tmp_path / "runs" / "quick" / f"quick_{key}" / "thermo.txt")

@@ -301,8 +301,18 @@ def provenance(paths: list[Path]) -> dict:
 
 
 # ----------------------------------------------------------------------------- writers
+# the figures the report shows: OUT/figures/fig<G>/ (workflow/post.py figures --shown), with
+# their list figures.txt; the one folder of figures git keeps (tropdem-post's report of each
+# group, OUT/fig<G>/, is remade by `make paper` and ignored)
+SHOWN = "figures"
+
+
+def shown_dir(out_dir: Path, group: str) -> Path:
+    return Path(out_dir) / SHOWN / f"fig{group}"
+
+
 def figure_lines(out_dir: Path, group: str, report_dir: Path) -> list[str]:
-    lst = out_dir / f"fig{group}" / "figures.txt"
+    lst = shown_dir(out_dir, group) / "figures.txt"
     if not lst.is_file():
         return ["(no figures)"]
     lines = []
@@ -314,6 +324,14 @@ def figure_lines(out_dir: Path, group: str, report_dir: Path) -> list[str]:
             rel = os.path.relpath(Path(path).resolve(), report_dir.resolve())
             lines.append(f"- ![{what}]({rel}) {what}")
     return lines or ["(no figures: the numbers below are the group's result)"]
+
+
+def paper_lines(results: list[dict]) -> list[str]:
+    """What the paper states that the group's figures show: each claim's words (docs/model.md
+    §9, with the manuscript's line numbers) and its verdict here."""
+    # the verdict not in bold: the bold ones (VERDICT_RE) are the claims table's, counted
+    return [f"- {C.fig_label(r['claim'])} (`{r['claim']['id']}`, {r['verdict']}): "
+            f"{r['claim']['paper']}" for r in results]
 
 
 CLAIM_HEADER = ["claim", "paper", "test", "ours (mean ± sd over the seeds)", "seeds passing", "verdict"]
@@ -348,7 +366,13 @@ def section(cfg: dict, level: str, group: str, report_dir: Path, claims: list[di
            f"Level `{level}` (preset {lv['preset']}, I = {inertial}), seeds {', '.join(map(str, seeds))}; "
            f"runs finished {prov['runs']} at commit {prov['run_commits']}; section written "
            f"{prov['written']} at commit {prov['commit']} on {prov['machine']}.", "",
-           "**Figures** (first seed)", ""]
+           "**The paper** (its words, docs/model.md §9, with the manuscript's line numbers; the "
+           "verdicts below)", ""]
+    out += paper_lines(results) + [""]
+    figs = (f"runs on {len(seeds)} seeds: the seeds' mean (thick), their min–max band (shaded, over "
+            "the strain every seed reached) and each seed (thin); the figures coloured by cycle and "
+            "the force networks are the first seed's" if len(seeds) > 1 else "one seed")
+    out += [f"**Figures** ({figs})", ""]
     out += figure_lines(Path(lv["out"]), group, report_dir) + [""]
     out += ["**Claims** (docs/model.md §9; verdicts on the seed means and on each seed)", "",
             table_md(CLAIM_HEADER, [claim_row(r) for r in results])]
@@ -416,10 +440,65 @@ def claim_rows(body: str) -> list[list[str]]:
     return rows
 
 
+SUMMARY_HEADER = ["claim", "paper", "ours (mean ± sd over the seeds)", "verdict", "runs at commit",
+                  "commits since its runs"]
+# what was investigated for a claim (validation/differences.yaml): the section "what differs"
+DIFFERENCES = ROOT / "validation" / "differences.yaml"
+
+
+def read_differences(claims: list[dict], path: Path | None = None) -> dict[str, list[str]]:
+    """claim id -> what was investigated (validation/differences.yaml `claims`, or path); an id
+    that is not a row of the claims table is an error naming it."""
+    path = DIFFERENCES if path is None else path
+    if not path.is_file():
+        return {}
+    data = yaml.safe_load(path.read_text()) or {}
+    out = data.get("claims") or {}
+    ids = {c["id"] for c in claims}
+    for cid, notes in out.items():
+        if cid not in ids:
+            raise ValueError(f"ERROR: {path.name}: claims: {cid} is not a claim of docs/model.md §9")
+        if not isinstance(notes, list) or not all(isinstance(n, str) for n in notes):
+            raise ValueError(f"ERROR: {path.name}: claims: {cid}: expected a list of texts")
+    return out
+
+
+def section_commits(body: str) -> str:
+    """The run commits a section's provenance line names ('not recorded' without)."""
+    m = RUN_COMMITS.search(body)
+    return m.group(1) if m else "not recorded"
+
+
+def differences(summary: list[list[str]], cfg: dict, investigated: dict[str, list[str]]) -> list[str]:
+    """The section 'what differs from the paper and why': every claim not reproduced, within
+    scatter or not measured with the paper's words, our numbers and what was investigated
+    (validation/differences.yaml), then what the config says differs (each group's notes)."""
+    open_rows = [r for r in summary if r[3].strip("*") in (NOT_REPRODUCED, WITHIN, NOT_MEASURED)]
+    notes = [(g["title"], n) for g in cfg["groups"].values() for n in g.get("notes", [])]
+    if not (open_rows or notes):
+        return []
+    out = ["## Not reproduced, and what differs from the paper and why", ""]
+    if open_rows:
+        out += ["The claims the runs do not reproduce (or whose seeds disagree), with the numbers and "
+                "what was investigated (validation/differences.yaml):", ""]
+    for r in open_rows:
+        out.append(f"- {r[0]} ({r[3].strip('*')}): {r[1]} — ours: {r[2]}")
+        tried = investigated.get(r[0].strip("`"), [])
+        out += [f"  - investigated: {t}" for t in tried] or [
+            "  - investigated: nothing recorded yet (validation/differences.yaml)"]
+    if notes:
+        out += ([""] if open_rows else []) + [
+            "What the runs do differently from the paper, and why (workflow/config.yaml, each "
+            "group's notes):", ""]
+        out += [f"- {title.split(':')[0]}: {n}" for title, n in notes]
+    return out + [""]
+
+
 def assemble(cfg: dict, level: str, out: Path) -> str:
     lv = cfg["levels"][level]
     secdir = Path(lv["out"]) / "sections"
     claims = C.read_claims()
+    investigated = read_differences(claims)
     parts = [f"# Validation report: tropdem against the paper (level `{level}`)", "",
              "Written by `validation/report.py` from the workflow's runs (`make paper LEVEL="
              f"{level}`, workflow/Snakefile, workflow/config.yaml). Each section has the date, "
@@ -446,15 +525,15 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
         p = secdir / f"fig{key}.md"
         if p.is_file():
             body = p.read_text()
+            newer, at = since(body), section_commits(body)
             rows = claim_rows(body)
-            summary += [[r[0], r[1], r[3], r[5]] for r in rows]
+            summary += [[r[0], r[1], r[3], r[5], at, newer] for r in rows]
             verdicts = VERDICT_RE.findall(body)
             counts = ", ".join(f"{verdicts.count(v)} {v}" for v in VERDICTS if verdicts.count(v))
             bodies.append(body)
-            newer = since(body)
         else:
             counts, newer = NOT_RUN, "–"
-            summary += [[f"`{c['id']}`", f"{C.fig_label(c)}: {c['paper']}", "–", f"**{NOT_RUN}**"]
+            summary += [[f"`{c['id']}`", f"{C.fig_label(c)}: {c['paper']}", "–", f"**{NOT_RUN}**", "–", "–"]
                         for c in claims if c["group"] == key]
             bodies.append(f"## {g['title']}\n\nnot run (`make paper LEVEL={level} FIG={key}`)\n")
         groups.append(f"| {g['title']} | {counts} | {newer} |")
@@ -467,27 +546,22 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
             there = "not run" not in body
             groups.append(f"| {levels_title(cfg)} | {'measured' if there else NOT_RUN} | "
                           f"{since(body) if there else '–'} |")
-    tally = [v for *_, v in summary]
+    tally = [r[3] for r in summary]
     last = git("log", "-1", "--format=%h %cs", "--", "docs/model.md", "validation/claims.py")
     parts += ["## Summary: every claim of the paper", "",
               f"The claims table (docs/model.md §9) and its verdict code (validation/claims.py) last "
               f"changed at commit {last or 'unknown'} (`git log -- docs/model.md validation/claims.py`); "
-              "each section names the commit of its runs.", "",
+              "each claim has the commit its section's runs were made at and the commits that changed "
+              f"{' or '.join(f'`{w}/`' for w in WATCHED)} (not *.md) since (0: its numbers are those of "
+              "the current code).", "",
               ", ".join(f"{sum(t == f'**{v}**' for t in tally)} {v}" for v in VERDICTS
                         if any(t == f"**{v}**" for t in tally)) + f" of {len(tally)} claims.", "",
-              table_md(["claim", "paper", "ours (mean ± sd over the seeds)", "verdict"], summary)]
-    # the claims not reproduced with their numbers, and what the config says differs from the
-    # paper (each group's notes), in one place
-    open_rows = [r for r in summary if r[3] in (f"**{NOT_REPRODUCED}**", f"**{WITHIN}**")]
-    notes = [(g["title"], n) for g in cfg["groups"].values() for n in g.get("notes", [])]
-    if open_rows or notes:
-        parts += ["## Not reproduced, and what differs from the paper", ""]
-        parts += [f"- {r[0]} ({r[3].strip('*')}): {r[1]} — ours: {r[2]}" for r in open_rows]
-        parts += ([""] if open_rows else []) + [f"- {title.split(':')[0]}: {n}" for title, n in notes] + [""]
+              table_md(SUMMARY_HEADER, summary)]
     jobs, wall, core = campaign_time(cfg, level)
     parts += [f"LAMMPS wall time of the {jobs} distinct jobs found (samples and runs, each once): "
               f"{wall:.2f} h, {core:.2f} core-hours (wall time × MPI ranks; each job's log.lammps; "
               "the machine of each section below).", ""]
+    parts += differences(summary, cfg, investigated)
     parts += [f"| figure group | verdicts | commits changing {' or '.join(f'`{w}/`' for w in WATCHED)} "
               "(not *.md) since its runs |", "|---|---|---|"] + groups
     if changed:

@@ -1,52 +1,217 @@
 """The workflow's one call site of tropdem-post: the figures of a figure group.
 
-    python workflow/post.py figures --group G --out DIR [--plot KIND ...] [--network]
-                            RUNDIR=LABEL [RUNDIR=LABEL ...]
+    python workflow/post.py figures --group G --out DIR --shown SHOWN [--plot KIND ...]
+                            [--network] RUNDIR=LABEL [RUNDIR=LABEL ...]
 
-Everything computed or drawn is tropdem-post's report pipeline (``tropdem-post report``,
-postprocess/tropdem_post/report.py): each run's merged table (``RUNDIR/table.csv``: thermo rows
-and dump frames, the same as the workflow's rule table writes), the figures of its test kind, the force network of its last frame, the
-comparison figures of the runs (plots.compare, one colour per run) and ``DIR/README.md`` with
-the key numbers. This file only picks the group's figures out of what the report made and
-lists them in ``DIR/figures.txt``: one line per figure, ``path<TAB>what``, or
+A LABEL given more than once names the same run on several seeds (its first RUNDIR is the
+config's first seed). Everything computed per run is tropdem-post's report pipeline
+(``tropdem-post report``, postprocess/tropdem_post/report.py) on the first seed's runs: each
+run's merged table (``RUNDIR/table.csv``: thermo rows and dump frames, the same as the
+workflow's rule table writes), the figures of its test kind, the force network of its last
+frame, the comparison figures of the runs (plots.compare, one colour per run) and
+``DIR/README.md`` with the key numbers — all of it under DIR, which ``make paper`` remakes and
+git does not keep.
+
+The figures the report shows are written to SHOWN (the one folder of a group's figures that
+is committed): for a run on several seeds, each curve figure is the seeds' band (:func:`band`,
+:func:`band_figure`: the mean over the seeds and their min–max band, each seed's own curve
+thin); the figures coloured by cycle and the force networks are those of the first seed,
+copied. ``SHOWN/figures.txt`` lists them: one line per figure, ``path<TAB>what``, or
 ``MISSING<TAB>kind: why``. A run without contacts of one phase (all coarse, all fine) is drawn
 with the phases it has; the line says which are absent.
 """
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 from pathlib import Path
 
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from tropdem_post.errors import InputError
-from tropdem_post.plots import absent_phases, file_stem
+from tropdem_post.figstyle import PHASE_LINES, SIZE, paper_style, save_figure
+from tropdem_post.plots import (LABELS, PANELS, PHASE_TEXT, absent_phases, file_stem,
+                                phase_absent, plain_log_ticks)
 from tropdem_post.report import make_report
+from tropdem_post.tables import read_table
+
+# the test's own progress: a panel over εa or over the cycles is banded along its x; a panel
+# over another quantity (q–p′, e–log p′) is averaged at equal εa
+CONTROLS = ("ea", "n_cycles")
+BAND_POINTS = 300
 
 
-def _absent_text(kind: str, runs) -> str:
+def _absent_text(kind: str, tables: list[tuple[str, object]]) -> str:
     """'; no fine contacts in all coarse, ...' for the runs of a pure phase, else ''."""
-    parts = [f"no {' or '.join(gone)} contacts in {r.label}"
-             for r in runs if (gone := absent_phases(kind, r.table))]
+    parts = [f"no {' or '.join(gone)} contacts in {label}"
+             for label, table in tables if (gone := absent_phases(kind, table))]
     return f" ({'; '.join(parts)})" if parts else ""
 
 
-def figures(group: str, out: Path, plots: list[str], network: bool,
+# ----------------------------------------------------------------------------- seed bands
+def branch(c: np.ndarray, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rows where the control c reaches a new maximum (the loading branch: unload–reload
+    loops left out), finite in c, x and y, c strictly increasing (a repeated c keeps its
+    first row)."""
+    ok = np.isfinite(c) & np.isfinite(x) & np.isfinite(y)
+    c, x, y = c[ok], x[ok], y[ok]
+    if not c.size:
+        return c, x, y
+    keep = c >= np.maximum.accumulate(c)
+    c, x, y = c[keep], x[keep], y[keep]
+    _, first = np.unique(c, return_index=True)
+    return c[first], x[first], y[first]
+
+
+def band(curves: list[tuple[np.ndarray, np.ndarray, np.ndarray]], n: int = BAND_POINTS) -> dict | None:
+    """The seeds' mean and spread of one curve: curves = [(control, x, y)] per seed.
+
+    On the loading branch of each (:func:`branch`), x and y are interpolated at n values of the
+    control between the largest first and the smallest last control value of the seeds (the
+    range every seed reached). Returns grid (the control), x (mean x: the grid itself when x is
+    the control), y (mean y), lo, hi (min and max of y over the seeds), sd (sample standard
+    deviation of y, nan for one seed), seeds (their number); None when no seed has two rows or
+    the seeds share no range."""
+    bs = [b for b in (branch(*c) for c in curves) if b[0].size >= 2]
+    if not bs:
+        return None
+    start, stop = max(b[0][0] for b in bs), min(b[0][-1] for b in bs)
+    if not stop > start:
+        return None
+    grid = np.linspace(start, stop, n)
+    xs = np.array([np.interp(grid, c, x) for c, x, _ in bs])
+    ys = np.array([np.interp(grid, c, y) for c, _, y in bs])
+    return {"grid": grid, "x": xs.mean(axis=0), "y": ys.mean(axis=0), "lo": ys.min(axis=0),
+            "hi": ys.max(axis=0), "sd": ys.std(axis=0, ddof=1) if len(bs) > 1 else np.full(n, np.nan),
+            "seeds": len(bs)}
+
+
+def _column(df, names) -> str | None:
+    """The first of the column alternatives that the table has data in."""
+    return next((c for c in names if c in df.columns and df[c].notna().any()), None)
+
+
+def _arr(df, name: str) -> np.ndarray:
+    return df[name].to_numpy(dtype=float)
+
+
+def band_figure(kind: str, runs: dict[str, list]) -> tuple[Figure, int]:
+    """Panel kind ``kind`` (tropdem_post.plots.PANELS: its x, phases, units) of several runs,
+    each on several seeds (runs: label -> the seeds' tables): per run and phase, the mean over
+    the seeds (thick), their min–max band (shaded; when the x axis is the test's control, εa or
+    the cycles) and each seed's own curve (thin). Returns the figure and the fewest seeds of a
+    run drawn. InputError when a run has no data for the panel."""
+    panel = PANELS[kind]
+    control = panel.x if panel.x in CONTROLS else "ea"
+    along = panel.x == control
+    fewest = None
+    with paper_style():
+        fig = Figure(figsize=(SIZE[0] + 1.4, SIZE[1]), layout="constrained")
+        ax = fig.subplots()
+        handles = []
+        for k, (label, tables) in enumerate(runs.items()):
+            colour = f"C{k}"
+            drawn = 0
+            phases = [ph for ph in panel.ys if not (len(panel.ys) > 1 and all(
+                phase_absent(t, ph) for t in tables))]
+            for phase in phases:
+                curves = []
+                for t in tables:
+                    name = _column(t, panel.ys[phase])
+                    if name is None or control not in t.columns:
+                        continue
+                    c, x, y = _arr(t, control), _arr(t, panel.x), _arr(t, name)
+                    curves.append((c, x, y))
+                    ok = np.isfinite(x) & np.isfinite(y) & (x > 0 if panel.logx else True)
+                    ax.plot(x[ok] * panel.sx, y[ok] * panel.sy, color=colour, linewidth=0.5,
+                            alpha=0.35, linestyle=PHASE_LINES[phase], label="_seed")
+                b = band(curves)
+                if b is None:
+                    continue
+                drawn += 1
+                fewest = b["seeds"] if fewest is None else min(fewest, b["seeds"])
+                if along:
+                    ax.fill_between(b["grid"] * panel.sx, b["lo"] * panel.sy, b["hi"] * panel.sy,
+                                    color=colour, alpha=0.2, linewidth=0, label="_band")
+                ax.plot(b["x"] * panel.sx, b["y"] * panel.sy, color=colour, linewidth=1.4,
+                        linestyle=PHASE_LINES[phase], label="_mean")
+            if not drawn:
+                raise InputError(label, f"no seed's table has data for {kind} "
+                                 f"({panel.x} and {' or '.join(a for v in panel.ys.values() for a in v)})")
+            gone = [ph for ph in panel.ys if ph not in phases]
+            none = f", no {' or '.join(gone)} contacts" if gone else ""
+            handles.append(Line2D([], [], color=colour, label=f"{label} ({len(tables)} seeds{none})"))
+        if len(panel.ys) > 1:
+            handles += [Line2D([], [], color="0.3", linestyle=PHASE_LINES[ph],
+                               label=f"{PHASE_TEXT[ph]} contacts") for ph in panel.ys]
+        handles.append(Line2D([], [], color="0.3", linewidth=0.5, alpha=0.5, label="each seed"))
+        ax.set_xlabel(LABELS[panel.x])
+        ax.set_ylabel(panel.ylabel)
+        if panel.logx:
+            ax.set_xscale("log")
+            plain_log_ticks(ax.xaxis)
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return fig, fewest or 0
+
+
+def band_text(kind: str) -> str:
+    """What a band figure shows (its line in figures.txt)."""
+    panel = PANELS[kind]
+    if panel.x in CONTROLS:
+        return ("mean over the seeds (thick), min–max band (shaded) on the range every seed "
+                "reached, each seed (thin)")
+    return ("mean over the seeds at equal εa on the range every seed reached (thick; no band: "
+            "the x axis is not the test's control), each seed (thin)")
+
+
+# ----------------------------------------------------------------------------- the group
+def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
             runs: list[tuple[Path, str]]) -> int:
-    """The group's figures; DIR/figures.txt lists each figure (path, what) or why it is missing."""
+    """The group's figures in SHOWN; SHOWN/figures.txt lists each figure (path, what) or why
+    it is missing. runs: (RUNDIR, LABEL), a label repeated for its other seeds."""
     out.mkdir(parents=True, exist_ok=True)
-    labels = [label for _, label in runs]
+    shown.mkdir(parents=True, exist_ok=True)
+    for old in shown.glob("*.png"):                 # figures of an earlier call
+        old.unlink()
+    seeds: dict[str, list[Path]] = {}
+    for d, label in runs:
+        seeds.setdefault(label, []).append(d)
+    labels = list(seeds)
+    listing = shown / "figures.txt"
     try:
-        rep = make_report([d for d, _ in runs], out, labels=labels,
+        rep = make_report([ds[0] for ds in seeds.values()], out, labels=labels,
                           title=f"Figure group {group}: tropdem-post report")
     except InputError as exc:
         why = f"tropdem-post report: {exc}"
-        (out / "figures.txt").write_text("".join(f"MISSING\t{k}: {why}\n" for k in plots))
+        listing.write_text("".join(f"MISSING\t{k}: {why}\n" for k in plots))
         return 0
     made = {p.name: p for p, _ in rep.comparisons}
     for r in rep.runs:
         made.update((p.name, p) for p, _ in r.files)
+    first = [(r.label, r.table) for r in rep.runs]
+    several = max(len(ds) for ds in seeds.values()) > 1
     lines = []
     for kind in plots:
+        target = shown / f"{file_stem(kind)}.png"
+        if several and kind in PANELS and not PANELS[kind].cycles:
+            tables, skipped = {}, []
+            for label, ds in seeds.items():
+                tables[label] = []
+                for d in ds:
+                    (tables[label].append(read_table(d / "table.csv")) if (d / "table.csv").is_file()
+                     else skipped.append(d.name))
+            try:
+                fig, fewest = band_figure(kind, tables)
+            except InputError as exc:
+                lines.append(f"MISSING\t{kind}: {exc}")
+                continue
+            save_figure(fig, target.with_suffix(""))
+            note = f"; no table: {', '.join(skipped)}" if skipped else ""
+            lines.append(f"{target}\t{kind}: {', '.join(labels)}{_absent_text(kind, first)}; "
+                         f"{band_text(kind)}{note}")
+            continue
         stem = file_stem(kind.removeprefix("cyclic-"))
         if len(rep.runs) > 1:
             kinds = {r.run.kind for r in rep.runs}
@@ -55,17 +220,24 @@ def figures(group: str, out: Path, plots: list[str], network: bool,
             names = [f"{rep.runs[0].run.name}_{stem}.png"]
         found = [made[n] for n in names if n in made]
         if found:
-            lines += [f"{p}\t{kind}: {', '.join(labels)}{_absent_text(kind, rep.runs)}"
-                      for p in found]
+            seed_note = "; first seed" if several else ""
+            for k, p in enumerate(found):
+                dest = target if k == 0 else shown / f"{file_stem(kind)}_{k}.png"
+                shutil.copyfile(p, dest)
+                lines.append(f"{dest}\t{kind}: {', '.join(labels)}{_absent_text(kind, first)}{seed_note}")
         else:
             lines.append(f"MISSING\t{kind}: not drawn by tropdem-post report (no data for it "
                          f"in every run: {', '.join(labels)})")
     if network:
         for r in rep.runs:
             p = made.get(f"{r.run.name}_network.png")
-            lines.append(f"{p}\tforce network at the end: {r.label}" if p else
-                         f"MISSING\tforce network {r.label}: no particle and contact dumps")
-    (out / "figures.txt").write_text("".join(ln + "\n" for ln in lines))
+            if p:
+                dest = shown / f"network_{r.run.name}.png"
+                shutil.copyfile(p, dest)
+                lines.append(f"{dest}\tforce network at the end: {r.label}" + ("; first seed" if several else ""))
+            else:
+                lines.append(f"MISSING\tforce network {r.label}: no particle and contact dumps")
+    listing.write_text("".join(ln + "\n" for ln in lines))
     return 0
 
 
@@ -74,7 +246,8 @@ def main(argv: list[str] | None = None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     f = sub.add_parser("figures")
     f.add_argument("--group", required=True)
-    f.add_argument("--out", type=Path, required=True)
+    f.add_argument("--out", type=Path, required=True, help="tropdem-post's report (remade)")
+    f.add_argument("--shown", type=Path, required=True, help="the figures the report shows")
     f.add_argument("--plot", action="append", default=[])
     f.add_argument("--network", action="store_true")
     f.add_argument("runs", nargs="*", metavar="RUNDIR=LABEL")
@@ -85,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
             ap.error(f"{item}: expected RUNDIR=LABEL")
         d, label = item.split("=", 1)
         runs.append((Path(d), label))
-    return figures(args.group, args.out, args.plot, args.network, runs)
+    return figures(args.group, args.out, args.shown, args.plot, args.network, runs)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,139 @@
+"""The seeds' bands of the report's comparison figures (workflow/post.py): the loading branch
+of a curve, the mean and min–max band over the seeds on the range every seed reached, the band
+figure drawn from them, and the figures a group's section shows (written to the report's
+figures folder, validation/report.py SHOWN, listed in its figures.txt). Expectations from
+closed forms: curves y = a_k x (mean, min, max and standard deviation of a_k times x) and the
+synthetic runs of tests/runfolders.py (q scaled per seed)."""
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from runfolders import series, write_run
+from tropdem_post.runfolder import open_run, run_table
+from tropdem_post.tables import write_table
+
+ROOT = Path(__file__).resolve().parent.parent
+_spec = importlib.util.spec_from_file_location("workflow_post", ROOT / "workflow" / "post.py")
+post = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(post)
+sys.path.insert(0, str(ROOT / "validation"))
+import report  # noqa: E402
+
+
+def test_branch_leaves_out_the_unload_reload_loop():
+    c = np.array([0.0, 0.01, 0.02, 0.015, 0.02, 0.03, np.nan])
+    y = np.array([0.0, 1.0, 2.0, 1.2, 1.9, 3.0, 5.0])
+    cb, xb, yb = post.branch(c, c, y)
+    assert cb.tolist() == [0.0, 0.01, 0.02, 0.03]
+    assert yb.tolist() == [0.0, 1.0, 2.0, 3.0]          # the first row at 2 %, not the reload's
+
+
+def test_band_of_proportional_curves():
+    """y = a x on three seeds, a = 1, 2, 4, reaching x = 0.20, 0.25 and 0.30 from 0, 0, 0.01:
+    on x = 0.01–0.20, mean 7/3 x, min x, max 4x, sd sqrt(7/3) x (sample sd of 1, 2, 4)."""
+    curves = []
+    for a, (x0, x1) in zip((1.0, 2.0, 4.0), ((0, 0.20), (0, 0.25), (0.01, 0.30))):
+        x = np.linspace(x0, x1, 37)
+        curves.append((x, x, a * x))
+    b = post.band(curves, n=50)
+    g = b["grid"]
+    assert g[0] == pytest.approx(0.01) and g[-1] == pytest.approx(0.20) and len(g) == 50
+    assert b["seeds"] == 3
+    np.testing.assert_allclose(b["x"], g)
+    np.testing.assert_allclose(b["y"], 7 / 3 * g, rtol=1e-12)
+    np.testing.assert_allclose(b["lo"], g, rtol=1e-12)
+    np.testing.assert_allclose(b["hi"], 4 * g, rtol=1e-12)
+    np.testing.assert_allclose(b["sd"], math.sqrt(7 / 3) * g, rtol=1e-12)
+
+
+def test_band_of_a_path_is_the_mean_at_equal_control():
+    """A q–p′ path: p = 100 + a ea, q = 2 a ea (a = 1, 3): at equal εa the mean path is
+    p = 100 + 2 ea, q = 4 ea."""
+    ea = np.linspace(0, 0.3, 31)
+    b = post.band([(ea, 100 + a * ea, 2 * a * ea) for a in (1.0, 3.0)], n=20)
+    np.testing.assert_allclose(b["x"], 100 + 2 * b["grid"])
+    np.testing.assert_allclose(b["y"], 4 * b["grid"], atol=1e-12)
+
+
+def test_band_without_a_common_range_or_rows():
+    a = np.linspace(0, 0.1, 5)
+    b = np.linspace(0.2, 0.3, 5)
+    assert post.band([(a, a, a), (b, b, b)]) is None
+    assert post.band([(np.array([0.0]), np.array([0.0]), np.array([1.0]))]) is None
+    one = post.band([(a, a, 2 * a)], n=5)
+    assert one["seeds"] == 1 and np.isnan(one["sd"]).all()
+    np.testing.assert_allclose(one["lo"], one["hi"])
+
+
+def seed_runs(runs: Path, name: str, scales, test="drained") -> list[Path]:
+    """A run on several seeds (q scaled per seed), each with its merged table (rule table)."""
+    dirs = []
+    for k, s in enumerate(scales):
+        d = write_run(runs, test, name=name + ("" if k == 0 else f"_s{k}"), scale=s, dumps=False)
+        write_table(run_table(open_run(d))[0], d / "table.csv")
+        dirs.append(d)
+    return dirs
+
+
+def mean_lines(fig):
+    return [ln for ln in fig.axes[0].lines if ln.get_label() == "_mean"]
+
+
+def test_band_figure_of_the_synthetic_runs(tmp_path):
+    """q–εa of two runs on three seeds: the mean line is q of the mean scale, the shaded band
+    spans q of the smallest and the largest scale (tests/runfolders.py series)."""
+    runs = {"A": seed_runs(tmp_path, "a", (1.0, 1.1, 1.2)), "B": seed_runs(tmp_path, "b", (2.0, 2.2, 2.4))}
+    tables = {k: [pd.read_csv(d / "table.csv", comment="#") for d in ds] for k, ds in runs.items()}
+    fig, fewest = post.band_figure("q-ea", tables)
+    assert fewest == 3
+    base = series("drained")
+    lines = mean_lines(fig)
+    assert len(lines) == 2
+    for ln, mean, lo, hi in zip(lines, (1.1, 2.2), (1.0, 2.0), (1.2, 2.4)):
+        x, y = ln.get_xdata() / 100, ln.get_ydata() * 1e3
+        np.testing.assert_allclose(y, np.interp(x, base["ea"], mean * base["q"]), rtol=1e-6, atol=1e-6)
+    bands = fig.axes[0].collections
+    assert len(bands) == 2
+    grid = np.linspace(0, base["ea"].max(), post.BAND_POINTS)         # every seed's range
+    for coll, lo, hi in zip(bands, (1.0, 2.0), (1.2, 2.4)):
+        v = coll.get_paths()[0].vertices
+        assert v[:, 1].max() == pytest.approx(np.interp(grid, base["ea"], hi * base["q"]).max() / 1e3, rel=1e-9)
+        assert v[:, 1].min() == pytest.approx(lo * base["q"].min() / 1e3, abs=1e-9)
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert legend[:2] == ["A (3 seeds)", "B (3 seeds)"] and "each seed" in legend
+    # q–p′: no band (p′ is not the test's control), the mean path at equal εa
+    fig, _ = post.band_figure("q-p", tables)
+    assert not fig.axes[0].collections and len(mean_lines(fig)) == 2
+
+
+def test_group_figures_go_to_the_shown_folder(tmp_path):
+    """post.py figures: with several seeds the curve figures are the bands (their own PNGs in
+    SHOWN), listed in SHOWN/figures.txt, an earlier PNG there removed; with one seed the
+    comparison figure of tropdem-post's report, copied; the report's section links them."""
+    runs = tmp_path / "runs"
+    a = seed_runs(runs, "fast_a", (1.0, 1.1, 1.2))
+    b = seed_runs(runs, "fast_b", (2.0, 2.2, 2.4))
+    out_dir = tmp_path / "validation"
+    shown = report.shown_dir(out_dir, "7")
+    shown.mkdir(parents=True)
+    (shown / "stale.png").write_bytes(b"x")
+    items = [(d, "A") for d in a] + [(d, "B") for d in b]
+    assert post.figures("7", out_dir / "fig7", shown, ["q-ea", "q-p"], False, items) == 0
+    assert sorted(p.name for p in shown.glob("*.png")) == ["q_ea.png", "q_p.png"]
+    lst = (shown / "figures.txt").read_text().splitlines()
+    assert lst[0].startswith(f"{shown / 'q_ea.png'}\tq-ea: A, B; mean over the seeds (thick), min–max band")
+    assert "no band" in lst[1]
+    lines = report.figure_lines(out_dir, "7", out_dir)
+    assert lines[0].startswith("- ![q-ea: A, B;") and "](figures/fig7/q_ea.png)" in lines[0]
+    # one seed: the tropdem-post comparison, copied
+    one = report.shown_dir(out_dir, "16")
+    post.figures("16", out_dir / "fig16", one, ["q-ea"], False, [(a[0], "A"), (b[0], "B")])
+    made = out_dir / "fig16" / "plots" / "compare_drained_q_ea.png"
+    assert (one / "q_ea.png").read_bytes() == made.read_bytes()
+    assert (one / "figures.txt").read_text() == f"{one / 'q_ea.png'}\tq-ea: A, B\n"

@@ -1,0 +1,17 @@
+# What was investigated for a claim of docs/model.md §9 that the runs do not reproduce:
+# validation/report.py prints these under the claim in REPORT.md's section "Not reproduced, and
+# what differs from the paper and why" whenever its verdict is not reproduced, within scatter
+# or not measured (a claim reproduced does not show them). Keys are claim ids of the claims
+# table (an unknown id is an ERROR); each text says what was tried, with its numbers, the
+# commit or date it was measured at and where it is written down. What the runs do differently
+# from the paper for a whole figure group (samples that cannot be made, values the paper does
+# not give) is the group's `notes` in workflow/config.yaml, printed in the same section.
+claims:
+  7.coarse_dilates:
+    - "Two readings of Fig. 7's pure samples (issue 27): at e = 0.71 (the earlier protocol) the pure samples give none of the paper's ordering; made from the mixture's generated cloud (2000 overlapping pairs) with the mixture's compaction friction (mu_comp 0.225, the protocol of workflow/config.yaml), measured at paper size with the decks of d272220 (fast level, seed 12345): the all-coarse sample (e0 0.599) is the stiffest (q at 1 % 186 kPa, q_max 358 kPa) but dilates from εa ≈ 1.8 % (εv −2.9 % at 20 %), not from ≈ 11 %."
+  13.mur_q_late:
+    - "The paper does not say whether μ_r = 0.05 was in force during the preparation: both readings are run (workflow/config.yaml group 13, readings; primary: prepared, named before the runs). Switching it after the preparation collapses the sample at the start (measured at paper size: εv +3.7 % within 1 % of axial strain, q near 0)."
+  13.mur_q_late_other:
+    - "The other reading of Fig. 13 (see 13.mur_q_late): switching μ_r = 0.05 after the preparation collapses the sample at the start (measured at paper size: εv +3.7 % within 1 % of axial strain, q near 0), which the paper's Fig. 13 does not show."
+  17.one_M:
+    - "The undrained tests run to εa = 30 % (workflow/config.yaml runs und_*): at 20 % the 510 kPa run's q/p′ still rose (1.17 / 1.34 / 1.43 at 10 / 15 / 20 %); the claim tests that every end is steady over the last 5 % of εa."
