@@ -127,8 +127,9 @@ def test_group_figures_go_to_the_shown_folder(tmp_path):
     assert post.figures("7", out_dir / "fig7", shown, ["q-ea", "q-p"], False, items) == 0
     assert sorted(p.name for p in shown.glob("*.png")) == ["q_ea.png", "q_p.png"]
     lst = (shown / "figures.txt").read_text().splitlines()
-    assert lst[0].startswith(f"{shown / 'q_ea.png'}\tq-ea: A, B; mean over the seeds (thick), min–max band")
-    assert "no band" in lst[1]
+    assert lst[0] == f"{shown / 'q_ea.png'}\tq-ea: A, B; mean and min–max band over 3 seeds"
+    assert lst[1] == (f"{shown / 'q_p.png'}\tq-p: A, B; mean path at equal εa over 3 seeds "
+                      "(no band: x is not the test's control)")
     lines = report.figure_lines(out_dir, "7", out_dir)
     assert lines[0].startswith("- ![q-ea: A, B;") and "](figures/fig7/q_ea.png)" in lines[0]
     # one seed: the tropdem-post comparison, copied

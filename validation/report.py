@@ -369,9 +369,10 @@ def section(cfg: dict, level: str, group: str, report_dir: Path, claims: list[di
            "**The paper** (its words, docs/model.md §9, with the manuscript's line numbers; the "
            "verdicts below)", ""]
     out += paper_lines(results) + [""]
-    figs = (f"runs on {len(seeds)} seeds: the seeds' mean (thick), their min–max band (shaded, over "
-            "the strain every seed reached) and each seed (thin); the figures coloured by cycle and "
-            "the force networks are the first seed's" if len(seeds) > 1 else "one seed")
+    figs = (f"runs on {len(seeds)} seeds: the seeds' mean (thick), their min–max band (shaded; on "
+            "the loading branch, over the range every seed reached) and each seed (thin); the "
+            "figures coloured by cycle and the force networks are the first seed's"
+            if len(seeds) > 1 else "one seed")
     out += [f"**Figures** ({figs})", ""]
     out += figure_lines(Path(lv["out"]), group, report_dir) + [""]
     out += ["**Claims** (docs/model.md §9; verdicts on the seed means and on each seed)", "",

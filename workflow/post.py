@@ -156,14 +156,11 @@ def band_figure(kind: str, runs: dict[str, list]) -> tuple[Figure, int]:
     return fig, fewest or 0
 
 
-def band_text(kind: str) -> str:
-    """What a band figure shows (its line in figures.txt)."""
-    panel = PANELS[kind]
-    if panel.x in CONTROLS:
-        return ("mean over the seeds (thick), min–max band (shaded) on the range every seed "
-                "reached, each seed (thin)")
-    return ("mean over the seeds at equal εa on the range every seed reached (thick; no band: "
-            "the x axis is not the test's control), each seed (thin)")
+def band_text(kind: str, seeds: int) -> str:
+    """What a band figure shows (its line in figures.txt; the report's section says the rest)."""
+    if PANELS[kind].x in CONTROLS:
+        return f"mean and min–max band over {seeds} seeds"
+    return f"mean path at equal εa over {seeds} seeds (no band: x is not the test's control)"
 
 
 # ----------------------------------------------------------------------------- the group
@@ -210,7 +207,7 @@ def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
             save_figure(fig, target.with_suffix(""))
             note = f"; no table: {', '.join(skipped)}" if skipped else ""
             lines.append(f"{target}\t{kind}: {', '.join(labels)}{_absent_text(kind, first)}; "
-                         f"{band_text(kind)}{note}")
+                         f"{band_text(kind, fewest)}{note}")
             continue
         stem = file_stem(kind.removeprefix("cyclic-"))
         if len(rep.runs) > 1:
