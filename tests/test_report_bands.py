@@ -7,7 +7,9 @@ synthetic runs of tests/runfolders.py (q scaled per seed)."""
 from __future__ import annotations
 
 import importlib.util
+import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -138,3 +140,101 @@ def test_group_figures_go_to_the_shown_folder(tmp_path):
     made = out_dir / "fig16" / "plots" / "compare_drained_q_ea.png"
     assert (one / "q_ea.png").read_bytes() == made.read_bytes()
     assert (one / "figures.txt").read_text() == f"{one / 'q_ea.png'}\tq-ea: A, B\n"
+
+
+def test_sample_band_and_figure(tmp_path):
+    """Fig. 5: the fine share against the overlapping pairs of four samples on three seeds
+    (fine share 0.9 - 1e-4 n + d_k, d = -0.01, 0, 0.02): per sample the mean 100 (0.9 - 1e-4 n)
+    + 1/3 %, min − 1 %, max + 2 %, ordered by the overlaps; the figure draws those (in %), is
+    in SHOWN and listed; a sample .json missing on one seed is said (that sample's mean over
+    the other two: 100 (0.9 - 0.05) - 0.5 %)."""
+    ns, ds = (2000, 500, 1000, 1500), (-0.01, 0.0, 0.02)
+    pts = {f"ov{n}": [(n, 100 * (0.9 - 1e-4 * n + d)) for d in ds] for n in ns}
+    b = post.sample_band(pts)
+    x = np.array(sorted(ns), dtype=float)
+    np.testing.assert_allclose(b["x"], x)
+    np.testing.assert_allclose(b["y"], 100 * (0.9 - 1e-4 * x) + 1 / 3)
+    np.testing.assert_allclose(b["lo"], 100 * (0.9 - 1e-4 * x) - 1)
+    np.testing.assert_allclose(b["hi"], 100 * (0.9 - 1e-4 * x) + 2)
+    assert b["seeds"].tolist() == [3] * 4
+    items = []
+    for k, d in enumerate(ds):
+        for n in ns:
+            j = tmp_path / "samples" / f"ov{n}{'' if k == 0 else f'_s{k}'}.json"
+            j.parent.mkdir(exist_ok=True)
+            if not (k == 2 and n == 500):
+                j.write_text(json.dumps({"overlaps": n, "fine_fraction": 0.9 - 1e-4 * n + d}))
+            items.append((j, f"ov{n}"))
+    shown = tmp_path / "figures" / "fig5"
+    assert post.figures("5", tmp_path / "fig5", shown, [], False, [], "overlaps,fine_fraction", items) == 0
+    lst = (shown / "figures.txt").read_text()
+    png = shown / "samples_overlaps_fine_fraction.png"
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert lst == (f"{png}\tfine_fraction vs overlaps of the samples ov2000, ov500, ov1000, ov1500: "
+                   "mean and min–max band over 2–3 seeds; no .json: ov500_s2.json\n")
+    # the figure's mean line and band: in % of the contacts, ordered by the overlaps
+    by_key = {}
+    for j, key in items:
+        if j.is_file():
+            by_key.setdefault(key, []).append(json.loads(j.read_text()))
+    fig, fewest = post.sample_figure("overlaps", "fine_fraction", by_key)
+    assert fewest == 2
+    ax = fig.axes[0]
+    mean = next(ln for ln in ax.lines if ln.get_label() == "_mean")
+    want = 100 * (0.9 - 1e-4 * x) + np.array([-0.5, 1 / 3, 1 / 3, 1 / 3])
+    np.testing.assert_allclose(mean.get_xdata(), x)
+    np.testing.assert_allclose(mean.get_ydata(), want)
+    v = ax.collections[0].get_paths()[0].vertices
+    assert v[:, 1].min() == pytest.approx(100 * (0.9 - 0.2) - 1)          # ov2000's lowest seed
+    assert v[:, 1].max() == pytest.approx(100 * (0.9 - 0.05) + 0.0)       # ov500: no +2 % seed
+    seeds = [ln for ln in ax.lines if ln.get_label() == "_seed"]
+    assert sum(len(ln.get_xdata()) for ln in seeds) == 11
+    assert ax.get_ylabel() == "Fine share of the contacts (%)"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["mean over 2–3 seeds", "each seed"]
+    fig, fewest = post.sample_figure("overlaps", "fine_fraction", {"a": [{"overlaps": 1, "fine_fraction": 0.5}]})
+    assert fewest == 1
+    assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()][0] == "mean over 1 seed"
+
+
+def test_sample_figure_bad_input(tmp_path):
+    """An axis that is not a sample number, a .json without it, no .json at all or a broken
+    one: an InputError naming it, or a MISSING line in figures.txt saying why."""
+    with pytest.raises(post.InputError, match="nope is not one of overlaps, fine_fraction, e, A"):
+        post.sample_figure("overlaps", "nope", {})
+    with pytest.raises(post.InputError, match="ov500: the sample's .json has no fine_fraction"):
+        post.sample_figure("overlaps", "fine_fraction", {"ov500": [{"overlaps": 500}]})
+    with pytest.raises(post.InputError, match="no sample .json to draw"):
+        post.sample_figure("overlaps", "fine_fraction", {"ov500": []})
+    shown = tmp_path / "shown"
+    gone = tmp_path / "ov500.json"
+    post.figures("5", tmp_path / "fig5", shown, [], False, [], "overlaps,fine_fraction", [(gone, "ov500")])
+    assert (shown / "figures.txt").read_text() == (
+        "MISSING\tsamples overlaps,fine_fraction: no sample .json (ov500.json)\n")
+    gone.write_text("{not json")
+    post.figures("5", tmp_path / "fig5", shown, [], False, [], "overlaps,fine_fraction", [(gone, "ov500")])
+    assert (shown / "figures.txt").read_text().startswith(
+        f"MISSING\tsamples overlaps,fine_fraction: {gone}: not JSON")
+    assert not list(shown.glob("*.png"))
+    for bad in (["--sample-plot", "overlaps"], ["--sample-plot", "overlaps,fine_fraction", "--sample", "x.json"]):
+        with pytest.raises(SystemExit):
+            post.main(["figures", "--group", "5", "--out", str(tmp_path / "o"), "--shown", str(shown), *bad])
+
+
+def test_workflow_gives_the_sample_figure_every_seeds_samples(tmp_path):
+    """The Snakefile's figures job of Fig. 5 (a dry run, -p): --sample-plot of the config and a
+    --sample JSON=KEY for each of its four samples on each of the level's three seeds (the first
+    seed's plain names, the others _s<seed>); a group without sample_plot gets none."""
+    from test_workflow import CONFIG, snakemake
+    proc = snakemake(tmp_path, "-p", "--config", "level=fast", "fig=5")
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    cmd = next(ln for ln in proc.stdout.splitlines() if "workflow/post.py figures --group 5" in ln)
+    assert f"--sample-plot {CONFIG['groups']['5']['sample_plot']} " in cmd
+    got = re.findall(r"--sample (\S+)", cmd)
+    seeds = CONFIG["seeds"]["values"]
+    want = [f"runs/paper/samples/{k}{'' if s == seeds[0] else f'_s{s}'}.json={k}"
+            for k in CONFIG["groups"]["5"]["samples"] for s in seeds]
+    assert got == want
+    proc = snakemake(tmp_path, "-p", "--config", "level=fast", "fig=16")
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    cmd = next(ln for ln in proc.stdout.splitlines() if "workflow/post.py figures --group 16" in ln)
+    assert "--sample" not in cmd

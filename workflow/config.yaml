@@ -155,10 +155,12 @@ compare_levels: {run: drained_mixture, group: "7", reference: paper, cheap: fast
 
 # figure groups: one workflow target each (make paper FIG=N, any figure of the group);
 # `plots` are the figure kinds of the group (postprocess/tropdem_post/plots.py: KINDS), drawn
-# with the runs overlaid by tropdem-post report (workflow/post.py)
+# with the runs overlaid by tropdem-post report (workflow/post.py); `sample_plot: X,Y` a figure
+# of the group's samples, Y vs X of their .json (workflow/post.py SAMPLE_AXES)
 groups:
   "5":  {title: "Fig. 5: fine share of the contacts vs overlapping pairs", figures: [5],
-         samples: [ov0500, ov1000, ov1500, ov2000], runs: [], plots: []}
+         samples: [ov0500, ov1000, ov1500, ov2000], runs: [], plots: [],
+         sample_plot: "overlaps,fine_fraction"}
   "7":  {title: "Figs. 7-9: all coarse, all fine and mixture, drained 100 kPa to 20 %", figures: [7, 8, 9],
          runs: [drained_coarse, drained_fine, drained_mixture], plots: [q-ea, ev-ea, zm-ea, a-ea],
          notes: ["The fine share: the paper preset freezes PFC's contact list (extents, detection distance D0) and generates the cloud at solid fraction 0.35; at e = 0.71 that gave 71.4 % on seed 12345 (1500 pairs, validation/skeleton.md), against 80 % with the earlier rule (every pair that touched) at fraction 0.30."]}

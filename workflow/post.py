@@ -1,7 +1,8 @@
 """The workflow's one call site of tropdem-post: the figures of a figure group.
 
     python workflow/post.py figures --group G --out DIR --shown SHOWN [--plot KIND ...]
-                            [--network] RUNDIR=LABEL [RUNDIR=LABEL ...]
+                            [--network] [--sample-plot X,Y --sample JSON=KEY ...]
+                            RUNDIR=LABEL [RUNDIR=LABEL ...]
 
 A LABEL given more than once names the same run on several seeds (its first RUNDIR is the
 config's first seed). Everything computed per run is tropdem-post's report pipeline
@@ -19,10 +20,16 @@ thin); the figures coloured by cycle and the force networks are those of the fir
 copied. ``SHOWN/figures.txt`` lists them: one line per figure, ``path<TAB>what``, or
 ``MISSING<TAB>kind: why``. A run without contacts of one phase (all coarse, all fine) is drawn
 with the phases it has; the line says which are absent.
+
+``--sample-plot X,Y``: a figure of the prepared samples (their .json, ``--sample JSON=KEY``, a
+KEY given once per seed): Y against X of each sample (Fig. 5: the fine share of the contacts
+against the overlapping pairs), the mean over the seeds with their min–max band
+(:func:`sample_band`) and each seed's points.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import sys
 from pathlib import Path
@@ -163,11 +170,93 @@ def band_text(kind: str, seeds: int) -> str:
     return f"mean path at equal εa over {seeds} seeds (no band: x is not the test's control)"
 
 
+# the prepared samples' numbers (the sample .json that decks/prepare.in writes): label, scale
+SAMPLE_AXES = {"overlaps": ("Overlapping pairs at generation", 1.0),
+               "fine_fraction": ("Fine share of the contacts (%)", 100.0),
+               "e": ("Void ratio e", 1.0), "A": ("Fabric anisotropy A", 1.0)}
+
+
+def sample_band(points: dict[str, list[tuple[float, float]]]) -> dict:
+    """points: sample key -> (x, y) on each seed. Per key the mean x, the mean y, the min and
+    max of y and the number of seeds, ordered by the mean x."""
+    rows = sorted((float(np.mean([x for x, _ in v])), float(np.mean([y for _, y in v])),
+                   min(y for _, y in v), max(y for _, y in v), len(v)) for v in points.values() if v)
+    cols = np.array(rows, dtype=float).reshape(-1, 5).T
+    return {"x": cols[0], "y": cols[1], "lo": cols[2], "hi": cols[3], "seeds": cols[4].astype(int)}
+
+
+def sample_figure(xname: str, yname: str, samples: dict[str, list[dict]]) -> tuple[Figure, int]:
+    """Y against X of the samples (samples: key -> the seeds' .json): the mean over the seeds
+    (line and dots), their min–max band (shaded) and each seed's point (small). Returns the
+    figure and the fewest seeds of a sample."""
+    for name in (xname, yname):
+        if name not in SAMPLE_AXES:
+            raise InputError(None, f"--sample-plot {xname},{yname}: {name} is not one of "
+                             f"{', '.join(SAMPLE_AXES)}")
+    (xl, sx), (yl, sy) = SAMPLE_AXES[xname], SAMPLE_AXES[yname]
+    pts = {}
+    for key, ss in samples.items():
+        for s in ss:
+            if xname not in s or yname not in s:
+                raise InputError(key, f"the sample's .json has no {xname if xname not in s else yname}")
+        pts[key] = [(float(s[xname]) * sx, float(s[yname]) * sy) for s in ss]
+    if not any(pts.values()):
+        raise InputError(None, f"--sample-plot {xname},{yname}: no sample .json to draw")
+    b = sample_band(pts)
+    with paper_style():
+        fig = Figure(figsize=SIZE, layout="constrained")
+        ax = fig.subplots()
+        for v in pts.values():
+            ax.plot([x for x, _ in v], [y for _, y in v], linestyle="none", marker="o",
+                    markersize=2.5, color="0.5", label="_seed")
+        ax.fill_between(b["x"], b["lo"], b["hi"], color="C0", alpha=0.2, linewidth=0, label="_band")
+        ax.plot(b["x"], b["y"], color="C0", marker="o", markersize=4, label="_mean")
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        fewest, most = int(b["seeds"].min()), int(b["seeds"].max())
+        over = f"{fewest}" if fewest == most else f"{fewest}–{most}"
+        ax.legend(handles=[Line2D([], [], color="C0", marker="o",
+                                  label=f"mean over {over} seed{'s' if most > 1 else ''}"),
+                           Line2D([], [], linestyle="none", marker="o", markersize=2.5, color="0.5",
+                                  label="each seed")])
+    return fig, fewest
+
+
 # ----------------------------------------------------------------------------- the group
+def samples_lines(shown: Path, plot: str, samples: list[tuple[Path, str]]) -> list[str]:
+    """The samples' figure (--sample-plot X,Y) in SHOWN and its figures.txt line."""
+    xname, _, yname = plot.partition(",")
+    by_key: dict[str, list[dict]] = {}
+    missing = []
+    for path, key in samples:
+        if not path.is_file():
+            missing.append(path.name)
+            continue
+        try:
+            by_key.setdefault(key, []).append(json.loads(path.read_text()))
+        except json.JSONDecodeError as exc:
+            return [f"MISSING\tsamples {plot}: {path}: not JSON ({exc})"]
+    if not by_key:
+        return [f"MISSING\tsamples {plot}: no sample .json ({', '.join(missing)})"]
+    try:
+        fig, fewest = sample_figure(xname, yname, by_key)
+    except InputError as exc:
+        return [f"MISSING\tsamples {plot}: {exc}"]
+    target = shown / f"samples_{xname}_{yname}.png"
+    save_figure(fig, target.with_suffix(""))
+    most = max(len(v) for v in by_key.values())
+    over = f"{fewest}" if fewest == most else f"{fewest}–{most}"
+    note = f"; no .json: {', '.join(missing)}" if missing else ""
+    return [f"{target}\t{yname} vs {xname} of the samples {', '.join(by_key)}: mean and min–max "
+            f"band over {over} seed{'s' if most > 1 else ''}{note}"]
+
+
 def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
-            runs: list[tuple[Path, str]]) -> int:
+            runs: list[tuple[Path, str]], sample_plot: str | None = None,
+            samples: list[tuple[Path, str]] = ()) -> int:
     """The group's figures in SHOWN; SHOWN/figures.txt lists each figure (path, what) or why
-    it is missing. runs: (RUNDIR, LABEL), a label repeated for its other seeds."""
+    it is missing. runs: (RUNDIR, LABEL), a label repeated for its other seeds; samples:
+    (sample .json, KEY) for the samples' figure sample_plot ('X,Y')."""
     out.mkdir(parents=True, exist_ok=True)
     shown.mkdir(parents=True, exist_ok=True)
     for old in shown.glob("*.png"):                 # figures of an earlier call
@@ -177,19 +266,23 @@ def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
         seeds.setdefault(label, []).append(d)
     labels = list(seeds)
     listing = shown / "figures.txt"
+    head = samples_lines(shown, sample_plot, list(samples)) if sample_plot else []
+    if not runs:
+        listing.write_text("".join(ln + "\n" for ln in head))
+        return 0
     try:
         rep = make_report([ds[0] for ds in seeds.values()], out, labels=labels,
                           title=f"Figure group {group}: tropdem-post report")
     except InputError as exc:
         why = f"tropdem-post report: {exc}"
-        listing.write_text("".join(f"MISSING\t{k}: {why}\n" for k in plots))
+        listing.write_text("".join(ln + "\n" for ln in head + [f"MISSING\t{k}: {why}" for k in plots]))
         return 0
     made = {p.name: p for p, _ in rep.comparisons}
     for r in rep.runs:
         made.update((p.name, p) for p, _ in r.files)
     first = [(r.label, r.table) for r in rep.runs]
     several = max(len(ds) for ds in seeds.values()) > 1
-    lines = []
+    lines = head
     for kind in plots:
         target = shown / f"{file_stem(kind)}.png"
         if several and kind in PANELS and not PANELS[kind].cycles:
@@ -197,8 +290,10 @@ def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
             for label, ds in seeds.items():
                 tables[label] = []
                 for d in ds:
-                    (tables[label].append(read_table(d / "table.csv")) if (d / "table.csv").is_file()
-                     else skipped.append(d.name))
+                    if (d / "table.csv").is_file():
+                        tables[label].append(read_table(d / "table.csv"))
+                    else:
+                        skipped.append(d.name)
             try:
                 fig, fewest = band_figure(kind, tables)
             except InputError as exc:
@@ -247,15 +342,26 @@ def main(argv: list[str] | None = None) -> int:
     f.add_argument("--shown", type=Path, required=True, help="the figures the report shows")
     f.add_argument("--plot", action="append", default=[])
     f.add_argument("--network", action="store_true")
+    f.add_argument("--sample-plot", metavar="X,Y", help="a figure of the samples: Y vs X "
+                   f"(of {', '.join(SAMPLE_AXES)})")
+    f.add_argument("--sample", action="append", default=[], metavar="JSON=KEY")
     f.add_argument("runs", nargs="*", metavar="RUNDIR=LABEL")
     args = ap.parse_args(argv)
-    runs = []
+    runs, samples = [], []
     for item in args.runs:
         if "=" not in item:
             ap.error(f"{item}: expected RUNDIR=LABEL")
         d, label = item.split("=", 1)
         runs.append((Path(d), label))
-    return figures(args.group, args.out, args.shown, args.plot, args.network, runs)
+    for item in args.sample:
+        if "=" not in item:
+            ap.error(f"--sample {item}: expected JSON=KEY")
+        d, key = item.split("=", 1)
+        samples.append((Path(d), key))
+    if args.sample_plot and args.sample_plot.count(",") != 1:
+        ap.error(f"--sample-plot {args.sample_plot}: expected X,Y")
+    return figures(args.group, args.out, args.shown, args.plot, args.network, runs,
+                   args.sample_plot, samples)
 
 
 if __name__ == "__main__":
