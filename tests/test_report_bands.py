@@ -220,6 +220,33 @@ def test_sample_figure_bad_input(tmp_path):
             post.main(["figures", "--group", "5", "--out", str(tmp_path / "o"), "--shown", str(shown), *bad])
 
 
+def test_samples_section_links_the_sample_figure(tmp_path, monkeypatch):
+    """Fig. 5 end to end below the workflow: the samples of claim 5.fine_falls on the three
+    seeds (tests/test_validation_claims.py build), their figure by post.py's command line (the
+    arguments the Snakefile gives), the group's section linking it with the samples' caption."""
+    from test_validation_claims import CONFIG, LEVEL, build
+    monkeypatch.chdir(tmp_path)
+    build(tmp_path, "5.fine_falls", [True] * 3)
+    out = tmp_path / CONFIG["levels"][LEVEL]["out"]
+    shown = report.shown_dir(out, "5")
+    g = CONFIG["groups"]["5"]
+    args = ["figures", "--group", "5", "--out", str(out / "fig5"), "--shown", str(shown),
+            "--sample-plot", g["sample_plot"]]
+    seeds = report.C.group_seeds(CONFIG, LEVEL, "5")
+    assert len(seeds) == 3
+    for k in g["samples"]:
+        for seed in seeds:
+            args += ["--sample", f"runs/paper/samples/{k}{report.C.seed_suffix(CONFIG, seed)}.json={k}"]
+    assert post.main(args) == 0
+    text = report.section(CONFIG, LEVEL, "5", out)
+    assert ("**Figures** (samples on 3 seeds: per sample the seeds' mean (line), their min–max "
+            "band (shaded) and each seed (dots))") in text
+    link = next(ln for ln in text.splitlines() if ln.startswith("- ![fine_fraction vs overlaps"))
+    assert "](figures/fig5/samples_overlaps_fine_fraction.png)" in link
+    assert "mean and min–max band over 3 seeds" in link and "no .json" not in link
+    assert "runs on 3 seeds" not in text
+
+
 def test_workflow_gives_the_sample_figure_every_seeds_samples(tmp_path):
     """The Snakefile's figures job of Fig. 5 (a dry run, -p): --sample-plot of the config and a
     --sample JSON=KEY for each of its four samples on each of the level's three seeds (the first

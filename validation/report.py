@@ -369,10 +369,14 @@ def section(cfg: dict, level: str, group: str, report_dir: Path, claims: list[di
            "**The paper** (its words, docs/model.md §9, with the manuscript's line numbers; the "
            "verdicts below)", ""]
     out += paper_lines(results) + [""]
-    figs = (f"runs on {len(seeds)} seeds: the seeds' mean (thick), their min–max band (shaded; on "
+    figs = "; ".join(
+        (["one seed"] if len(seeds) == 1 else [])
+        + ([f"samples on {len(seeds)} seeds: per sample the seeds' mean (line), their min–max "
+            "band (shaded) and each seed (dots)"] if len(seeds) > 1 and g.get("sample_plot") else [])
+        + ([f"runs on {len(seeds)} seeds: the seeds' mean (thick), their min–max band (shaded; on "
             "the loading branch, over the range every seed reached) and each seed (thin); the "
-            "figures coloured by cycle and the force networks are the first seed's"
-            if len(seeds) > 1 else "one seed")
+            "figures coloured by cycle and the force networks are the first seed's"]
+           if len(seeds) > 1 and g["runs"] else [])) or f"samples on {len(seeds)} seeds"
     out += [f"**Figures** ({figs})", ""]
     out += figure_lines(Path(lv["out"]), group, report_dir) + [""]
     out += ["**Claims** (docs/model.md §9; verdicts on the seed means and on each seed)", "",
