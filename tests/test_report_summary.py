@@ -166,3 +166,25 @@ def test_section_has_the_papers_words_before_its_figures(tmp_path, monkeypatch):
     assert text.index("**Figures**") < text.index("**Claims**")
     # one seed (the quick level): said so
     assert "**Figures** (one seed)" in report.section(CONFIG, "quick", "16", out)
+
+
+def test_summary_has_every_claim_even_if_its_section_lacks_it(tmp_path, monkeypatch):
+    """A section written before one of its group's claims was in the table (here: group 17's
+    section with the row of 17.e_decides taken out) still gives every claim a summary row: the
+    section's own rows for the others, 'not run' with 'not in its section' for that one, the
+    section's run commit on both."""
+    monkeypatch.chdir(tmp_path)
+    build(tmp_path, "17.one_csl", [True] * 3)
+    out = tmp_path / "validation"
+    (out / "sections").mkdir(parents=True)
+    body = report.section(CONFIG, LEVEL, "17", tmp_path)
+    assert "| `17.e_decides` |" in body
+    old = "\n".join(ln for ln in body.splitlines() if not ln.startswith("| `17.e_decides` |"))
+    (out / "sections" / "fig17.md").write_text(old)
+    rows = summary_rows(report.assemble(cfg_out(out), LEVEL, out / "REPORT.md"))
+    assert list(rows) == [c["id"] for c in CLAIMS]
+    assert rows["17.one_csl"][3] == "**reproduced**"
+    lacking = rows["17.e_decides"]
+    assert lacking[2:4] == [f"– (not in its section: `make paper LEVEL={LEVEL} FIG=17`)", "**not run**"]
+    assert lacking[4] == rows["17.one_csl"][4] != "–"
+    assert lacking[1] == "Figs. 17–18: " + next(c["paper"] for c in CLAIMS if c["id"] == "17.e_decides")

@@ -531,8 +531,14 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
         if p.is_file():
             body = p.read_text()
             newer, at = since(body), section_commits(body)
-            rows = claim_rows(body)
-            summary += [[r[0], r[1], r[3], r[5], at, newer] for r in rows]
+            rows = {r[0].strip("`"): r for r in claim_rows(body)}
+            # every claim of the table: one its section does not have (a section written
+            # before the claim was in the table, or by an older report.py) is not run there
+            summary += [[r[0], r[1], r[3], r[5], at, newer] if (r := rows.get(c["id"])) else
+                        [f"`{c['id']}`", f"{C.fig_label(c)}: {c['paper']}",
+                         f"– (not in its section: `make paper LEVEL={level} FIG={key}`)",
+                         f"**{NOT_RUN}**", at, newer]
+                        for c in claims if c["group"] == key]
             verdicts = VERDICT_RE.findall(body)
             counts = ", ".join(f"{verdicts.count(v)} {v}" for v in VERDICTS if verdicts.count(v))
             bodies.append(body)
