@@ -188,3 +188,16 @@ def test_summary_has_every_claim_even_if_its_section_lacks_it(tmp_path, monkeypa
     assert lacking[2:4] == [f"– (not in its section: `make paper LEVEL={LEVEL} FIG=17`)", "**not run**"]
     assert lacking[4] == rows["17.one_csl"][4] != "–"
     assert lacking[1] == "Figs. 17–18: " + next(c["paper"] for c in CLAIMS if c["id"] == "17.e_decides")
+
+
+def test_wall_time_without_runs_is_not_measured(tmp_path, monkeypatch):
+    """Assembled where no run is (no runs/ folder): the campaign's wall time is 'not measured',
+    not 0 h; every claim 'not run'."""
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "validation"
+    (out / "sections").mkdir(parents=True)
+    full = report.assemble(cfg_out(out), LEVEL, out / "REPORT.md")
+    preset = CONFIG["levels"][LEVEL]["preset"]
+    assert f"LAMMPS wall time: not measured (no job's log.lammps under runs/{preset}/" in full
+    assert "0.00 h" not in full
+    assert all(r[3] == "**not run**" for r in summary_rows(full).values())

@@ -569,9 +569,11 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
                         if any(t == f"**{v}**" for t in tally)) + f" of {len(tally)} claims.", "",
               table_md(SUMMARY_HEADER, summary)]
     jobs, wall, core = campaign_time(cfg, level)
-    parts += [f"LAMMPS wall time of the {jobs} distinct jobs found (samples and runs, each once): "
-              f"{wall:.2f} h, {core:.2f} core-hours (wall time × MPI ranks; each job's log.lammps; "
-              "the machine of each section below).", ""]
+    parts += [(f"LAMMPS wall time of the {jobs} distinct jobs found (samples and runs, each once): "
+               f"{wall:.2f} h, {core:.2f} core-hours (wall time × MPI ranks; each job's log.lammps; "
+               "the machine of each section below).") if jobs else
+              (f"LAMMPS wall time: not measured (no job's log.lammps under runs/{lv['preset']}/ "
+               "where this report was assembled)."), ""]
     parts += differences(summary, cfg, investigated)
     parts += [f"| figure group | verdicts | commits changing {' or '.join(f'`{w}/`' for w in WATCHED)} "
               "(not *.md) since its runs |", "|---|---|---|"] + groups
