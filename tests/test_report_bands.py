@@ -191,9 +191,14 @@ def test_sample_band_and_figure(tmp_path):
     assert sum(len(ln.get_xdata()) for ln in seeds) == 11
     assert ax.get_ylabel() == "Fine share of the contacts (%)"
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["mean over 2–3 seeds", "each seed"]
-    fig, fewest = post.sample_figure("overlaps", "fine_fraction", {"a": [{"overlaps": 1, "fine_fraction": 0.5}]})
-    assert fewest == 1
-    assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()][0] == "mean over 1 seed"
+    # one seed: its points (the mean line), no band, said so
+    fig, fewest = post.sample_figure("overlaps", "fine_fraction", {"a": [{"overlaps": 1, "fine_fraction": 0.5}],
+                                                                   "b": [{"overlaps": 2, "fine_fraction": 0.4}]})
+    ax = fig.axes[0]
+    assert fewest == 1 and not ax.collections
+    assert [ln.get_label() for ln in ax.lines] == ["_mean"]
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), [50.0, 40.0])
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["one seed"]
 
 
 def test_sample_figure_bad_input(tmp_path):
@@ -265,3 +270,23 @@ def test_workflow_gives_the_sample_figure_every_seeds_samples(tmp_path):
     assert proc.returncode == 0, proc.stdout[-3000:]
     cmd = next(ln for ln in proc.stdout.splitlines() if "workflow/post.py figures --group 16" in ln)
     assert "--sample" not in cmd
+
+
+@pytest.mark.slow
+def test_quick_samples_group_end_to_end(tmp_path):
+    """make paper LEVEL=quick FIG=5 (four quick samples, one seed, seconds): the samples'
+    figure is made, listed with the config's samples and 'one seed', linked from REPORT.md; the
+    section's caption says one seed."""
+    from test_workflow import CONFIG, snakemake
+    proc = snakemake(tmp_path, "--config", "level=quick", "fig=5", dry=False)
+    assert proc.returncode == 0, proc.stdout[-4000:]
+    out = tmp_path / CONFIG["levels"]["quick"]["out"]
+    shown = out / report.SHOWN / "fig5"
+    png = f"{CONFIG['levels']['quick']['out']}/{report.SHOWN}/fig5/samples_overlaps_fine_fraction.png"
+    samples = ", ".join(CONFIG["groups"]["5"]["samples"])
+    assert (shown / "figures.txt").read_text() == (
+        f"{png}\tfine_fraction vs overlaps of the samples {samples}: one seed\n")
+    assert (tmp_path / png).read_bytes()[:4] == b"\x89PNG"
+    rep = (out / "REPORT.md").read_text()
+    assert f"]({report.SHOWN}/fig5/samples_overlaps_fine_fraction.png)" in rep
+    assert "**Figures** (one seed)" in (out / "sections" / "fig5.md").read_text()

@@ -206,19 +206,20 @@ def sample_figure(xname: str, yname: str, samples: dict[str, list[dict]]) -> tup
     with paper_style():
         fig = Figure(figsize=SIZE, layout="constrained")
         ax = fig.subplots()
-        for v in pts.values():
-            ax.plot([x for x, _ in v], [y for _, y in v], linestyle="none", marker="o",
-                    markersize=2.5, color="0.5", label="_seed")
-        ax.fill_between(b["x"], b["lo"], b["hi"], color="C0", alpha=0.2, linewidth=0, label="_band")
+        fewest, most = int(b["seeds"].min()), int(b["seeds"].max())
+        if most > 1:                                # one seed: its points, no band
+            for v in pts.values():
+                ax.plot([x for x, _ in v], [y for _, y in v], linestyle="none", marker="o",
+                        markersize=2.5, color="0.5", label="_seed")
+            ax.fill_between(b["x"], b["lo"], b["hi"], color="C0", alpha=0.2, linewidth=0, label="_band")
         ax.plot(b["x"], b["y"], color="C0", marker="o", markersize=4, label="_mean")
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
-        fewest, most = int(b["seeds"].min()), int(b["seeds"].max())
         over = f"{fewest}" if fewest == most else f"{fewest}–{most}"
-        ax.legend(handles=[Line2D([], [], color="C0", marker="o",
-                                  label=f"mean over {over} seed{'s' if most > 1 else ''}"),
-                           Line2D([], [], linestyle="none", marker="o", markersize=2.5, color="0.5",
-                                  label="each seed")])
+        ax.legend(handles=[Line2D([], [], color="C0", marker="o", label=f"mean over {over} seeds")]
+                  + [Line2D([], [], linestyle="none", marker="o", markersize=2.5, color="0.5",
+                            label="each seed")] if most > 1 else
+                  [Line2D([], [], color="C0", marker="o", label="one seed")])
     return fig, fewest
 
 
@@ -246,9 +247,9 @@ def samples_lines(shown: Path, plot: str, samples: list[tuple[Path, str]]) -> li
     save_figure(fig, target.with_suffix(""))
     most = max(len(v) for v in by_key.values())
     over = f"{fewest}" if fewest == most else f"{fewest}–{most}"
+    what = f"mean and min–max band over {over} seeds" if most > 1 else "one seed"
     note = f"; no .json: {', '.join(missing)}" if missing else ""
-    return [f"{target}\t{yname} vs {xname} of the samples {', '.join(by_key)}: mean and min–max "
-            f"band over {over} seed{'s' if most > 1 else ''}{note}"]
+    return [f"{target}\t{yname} vs {xname} of the samples {', '.join(by_key)}: {what}{note}"]
 
 
 def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
