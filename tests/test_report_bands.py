@@ -220,6 +220,8 @@ def test_sample_figure_bad_input(tmp_path):
     assert (shown / "figures.txt").read_text().startswith(
         f"MISSING\tsamples overlaps,fine_fraction: {gone}: not JSON")
     assert not list(shown.glob("*.png"))
+    post.figures("5", tmp_path / "fig5", shown, ["q-ea"], False, [])          # a kind, no runs
+    assert (shown / "figures.txt").read_text() == "MISSING\tq-ea: the group has no runs\n"
     for bad in (["--sample-plot", "overlaps"], ["--sample-plot", "overlaps,fine_fraction", "--sample", "x.json"]):
         with pytest.raises(SystemExit):
             post.main(["figures", "--group", "5", "--out", str(tmp_path / "o"), "--shown", str(shown), *bad])

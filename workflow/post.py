@@ -269,7 +269,8 @@ def figures(group: str, out: Path, shown: Path, plots: list[str], network: bool,
     listing = shown / "figures.txt"
     head = samples_lines(shown, sample_plot, list(samples)) if sample_plot else []
     if not runs:
-        listing.write_text("".join(ln + "\n" for ln in head))
+        listing.write_text("".join(ln + "\n" for ln in head + [f"MISSING\t{k}: the group has no runs"
+                                                              for k in plots]))
         return 0
     try:
         rep = make_report([ds[0] for ds in seeds.values()], out, labels=labels,
