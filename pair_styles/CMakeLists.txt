@@ -59,6 +59,7 @@ set(TROPDEM_SOURCES
   src/packing_command.cpp
   src/json_command.cpp
   src/search_command.cpp
+  src/equilibrate_command.cpp
   src/fix_tropdem_cell.cpp
   src/fix_tropdem_cell_options.cpp
   src/fix_tropdem_cell_output.cpp

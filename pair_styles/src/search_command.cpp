@@ -3,11 +3,14 @@
 ------------------------------------------------------------------------- */
 #include "search_command.h"
 
+#include "comm.h"
 #include "error.h"
 #include "input.h"
 #include "root_search.h"
 #include "utils.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -18,10 +21,21 @@ using tropdem::RootSearch;
 
 namespace {
 
+// a search and what the command adds to it: inactive (one trial at X0, no search), the most
+// results it takes, and whether it has ended (done: within tol, or kept the last trial)
+struct Search {
+  std::unique_ptr<RootSearch> root;
+  bool active = true;
+  int max_trials = 0;    // 0: no limit
+  bool ended = false;
+  std::string status = "trial";
+  double kept = 0;    // once ended: the trial kept
+};
+
 // one search per (LAMMPS instance, ID); the trials `clear` the instance, not the plugin
-std::map<std::pair<const LAMMPS *, std::string>, std::unique_ptr<RootSearch>> &searches()
+std::map<std::pair<const LAMMPS *, std::string>, Search> &searches()
 {
-  static std::map<std::pair<const LAMMPS *, std::string>, std::unique_ptr<RootSearch>> all;
+  static std::map<std::pair<const LAMMPS *, std::string>, Search> all;
   return all;
 }
 
@@ -36,6 +50,27 @@ const char *status_name(RootSearch::Status s)
   return "trial";
 }
 
+// the command's status after a result or fail: a search that stalls (the bracket closed) or
+// runs out of trials keeps its last trial, with a WARNING, and is done
+void settle(LAMMPS *lmp, Search &s, RootSearch::Status st, const std::string &id, double x, double f)
+{
+  s.status = status_name(st);
+  if (st == RootSearch::Status::Trial && s.max_trials > 0 && s.root->trials() >= s.max_trials) {
+    if (lmp->comm->me == 0)
+      lmp->error->warning(FLERR, "tropdem_search {}: {} trials without a value within the tolerance of "
+                     "the target; keeping the last trial {} (value {}); raise its trials limit",
+                     id, s.root->trials(), x, f);
+    s.status = std::isnan(f) ? "unreachable" : "done";    // after a fail: nothing tried in reach
+  } else if (st == RootSearch::Status::Stalled) {
+    if (lmp->comm->me == 0)
+      lmp->error->warning(FLERR, "tropdem_search {}: the bracket closed without a value within the "
+                     "tolerance of the target; keeping the last trial {} (value {})", id, x, f);
+    s.status = "done";
+  }
+  if (s.status == "done") s.kept = x;
+  s.ended = s.status != "trial";
+}
+
 }    // namespace
 
 void SearchCommand::command(int narg, char **arg)
@@ -45,14 +80,14 @@ void SearchCommand::command(int narg, char **arg)
   if (!utils::is_id(id)) error->all(FLERR, "tropdem_search: ID {} must be letters, digits and _", id);
   const std::string action = arg[1];
   auto key = std::make_pair(static_cast<const LAMMPS *>(lmp), id);
-  RootSearch *s = nullptr;
+  Search *s = nullptr;
 
   if (action == "start") {
     if (narg < 3) error->all(FLERR, "tropdem_search start: missing X0");
     const double x0 = utils::numeric(FLERR, arg[2], false, lmp);
     double target = 0, tol = -1, xmin = 0, xmax = -1;
-    int slope = 0;
-    bool integer = false, have_target = false, have_min = false;
+    int slope = 0, max_trials = 0;
+    bool integer = false, have_target = false, have_min = false, active = true;
     for (int i = 3; i < narg; i += 2) {
       const std::string kw = arg[i];
       if (i + 1 >= narg) error->all(FLERR, "tropdem_search start: keyword {} needs a value", kw);
@@ -74,48 +109,66 @@ void SearchCommand::command(int narg, char **arg)
         else error->all(FLERR, "tropdem_search start: slope {}: expected +1 or -1", v);
       } else if (kw == "integer") {
         integer = utils::logical(FLERR, arg[i + 1], false, lmp) == 1;
+      } else if (kw == "active") {
+        active = utils::logical(FLERR, arg[i + 1], false, lmp) == 1;
+      } else if (kw == "trials") {
+        max_trials = utils::inumeric(FLERR, arg[i + 1], false, lmp);
+        if (max_trials <= 0) error->all(FLERR, "tropdem_search start: trials {} must be > 0", arg[i + 1]);
       } else {
         error->all(FLERR, "tropdem_search start: unknown keyword {}", kw);
       }
     }
     if (!have_target) error->all(FLERR, "tropdem_search start: keyword target is required");
+    if (!active && (x0 < xmin || x0 > xmax)) {
+      // no search: the one trial at X0 (its range is the search's, checked only when active)
+      xmin = std::min(xmin, x0);
+      xmax = std::max(xmax, x0);
+    }
     if (tol <= 0) error->all(FLERR, "tropdem_search start: keyword tol is required");
     if (!have_min || xmax < 0) error->all(FLERR, "tropdem_search start: keywords min and max are required");
     if (xmax <= xmin) error->all(FLERR, "tropdem_search start: max {} must exceed min {}", xmax, xmin);
     if (slope == 0) error->all(FLERR, "tropdem_search start: keyword slope is required (+1: f rises with x, -1: it falls)");
     if (x0 < xmin || x0 > xmax) error->all(FLERR, "tropdem_search start: X0 {} outside [min, max] = [{}, {}]", x0, xmin, xmax);
     auto &slot = searches()[key];
-    slot = std::make_unique<RootSearch>(target, tol, xmin, xmax, slope, integer);
-    slot->start(x0);
-    s = slot.get();
+    slot = Search();
+    slot.root = std::make_unique<RootSearch>(target, tol, xmin, xmax, slope, integer);
+    slot.root->start(x0);
+    slot.active = active;
+    slot.max_trials = max_trials;
+    if (!active) {
+      slot.ended = true;
+      slot.status = "done";
+      slot.kept = slot.root->next();
+    }
+    s = &slot;
   } else if (action == "result") {
     if (narg != 4) error->all(FLERR, "tropdem_search result: expected 'tropdem_search {} result X F'", id);
     auto it = searches().find(key);
     if (it == searches().end()) error->all(FLERR, "tropdem_search result: no search {} started", id);
-    s = it->second.get();
-    if (s->status() != RootSearch::Status::Trial)
-      error->all(FLERR, "tropdem_search result: search {} has ended ({})", id, status_name(s->status()));
+    s = &it->second;
+    if (s->ended) error->all(FLERR, "tropdem_search result: search {} has ended ({})", id, s->status);
     const double x = utils::numeric(FLERR, arg[2], false, lmp);
     const double f = utils::numeric(FLERR, arg[3], false, lmp);
-    s->result(x, f);
+    settle(lmp, *s, s->root->result(x, f), id, x, f);
   } else if (action == "fail") {
     if (narg != 3) error->all(FLERR, "tropdem_search fail: expected 'tropdem_search {} fail X'", id);
     auto it = searches().find(key);
     if (it == searches().end()) error->all(FLERR, "tropdem_search fail: no search {} started", id);
-    s = it->second.get();
-    if (s->status() != RootSearch::Status::Trial)
-      error->all(FLERR, "tropdem_search fail: search {} has ended ({})", id, status_name(s->status()));
-    s->fail(utils::numeric(FLERR, arg[2], false, lmp));
+    s = &it->second;
+    if (s->ended) error->all(FLERR, "tropdem_search fail: search {} has ended ({})", id, s->status);
+    const double x = utils::numeric(FLERR, arg[2], false, lmp);
+    settle(lmp, *s, s->root->fail(x), id, x, std::nan(""));
   } else {
     error->all(FLERR, "tropdem_search: unknown action {} (expected start, result or fail)", action);
   }
 
-  input->one(fmt::format("variable {}_next string {:.10g}", id, s->next()));
-  input->one(fmt::format("variable {}_status string {}", id, status_name(s->status())));
-  input->one(fmt::format("variable {}_trials string {}", id, s->trials()));
-  input->one(fmt::format("variable {}_xmax string {:.10g}", id, s->x_max()));
-  if (s->trials() > 0) {
-    input->one(fmt::format("variable {}_fmin string {:.6g}", id, s->f_min()));
-    input->one(fmt::format("variable {}_fmax string {:.6g}", id, s->f_max()));
+  const RootSearch &r = *s->root;
+  input->one(fmt::format("variable {}_next string {:.10g}", id, s->status == "done" ? s->kept : r.next()));
+  input->one(fmt::format("variable {}_status string {}", id, s->status));
+  input->one(fmt::format("variable {}_trials string {}", id, r.trials()));
+  input->one(fmt::format("variable {}_xmax string {:.10g}", id, r.x_max()));
+  if (r.trials() > 0) {
+    input->one(fmt::format("variable {}_fmin string {:.6g}", id, r.f_min()));
+    input->one(fmt::format("variable {}_fmax string {:.6g}", id, r.f_max()));
   }
 }

@@ -16,6 +16,7 @@
 #include "fix_tropdem_stop.h"
 #include "json_command.h"
 #include "search_command.h"
+#include "equilibrate_command.h"
 #include "input.h"
 #include "lammps.h"
 #include "packing_command.h"
@@ -88,6 +89,9 @@ const Entry entries[] = {
     {"command", "tropdem_search",
      "tropdem calibration search of the preparation (regula falsi, Illinois)",
      &make1<SearchCommand>, nullptr},
+    {"command", "tropdem_equilibrate",
+     "tropdem run in chunks until equilibrium (unbalanced-force ratio, mean stress)",
+     &make1<EquilibrateCommand>, nullptr},
 };
 
 // MPICH's ranks busy-poll while they wait for a message, so more ranks on a node than cores
