@@ -86,6 +86,7 @@ if(TROPDEM_UNITTESTS)
   add_executable(test_contact_law unittest/test_contact_law.cpp unittest/test_wall_contact.cpp
                  unittest/test_grading.cpp unittest/test_search.cpp
                  unittest/test_strain_path.cpp unittest/test_run_folder.cpp
+                 unittest/test_calibration.cpp unittest/test_equilibrium.cpp
                  src/run_folder.cpp)
   target_include_directories(test_contact_law PRIVATE src)
   target_link_libraries(test_contact_law PRIVATE GTest::gtest_main)

@@ -775,7 +775,6 @@ void DeckCommand::run(const std::string &dir, const std::string &resume,
       var->set("reprepare string no");
       input->file(prepare.c_str());
       input->one("clear");
-      var->set("eq_thermo delete");
     }
     if (me == 0) rf::remove_outputs(dir);
     var->set(fmt::format("rundir string {}", dir));

@@ -4,13 +4,13 @@
 #include "equilibrate_command.h"
 
 #include "comm.h"
+#include "equilibrium.h"
 #include "error.h"
 #include "input.h"
 #include "update.h"
 #include "utils.h"
 #include "variable.h"
 
-#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -19,101 +19,98 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-// a value as the decks compared it: an equal-style variable substituted as text (%.15g)
-double as_substituted(double v)
-{
-  return std::atof(fmt::format("{:.15g}", v).c_str());
-}
+const char *USAGE = "expected 'tropdem_equilibrate every N max M ufr v_U TOL [contacts v_C] "
+                    "[p v_P P PTOL]'";
 
 }    // namespace
 
 // the value of equal-style variable NAME as ${NAME} gives it (15 significant digits)
 double EquilibrateCommand::value(const std::string &name)
 {
-  char *text = input->variable->retrieve(name.c_str());
-  if (!text) error->all(FLERR, "tropdem_equilibrate: variable {} is not defined", name);
-  return std::atof(text);
+  const int ivar = input->variable->find(name.c_str());
+  if (ivar < 0) error->all(FLERR, "tropdem_equilibrate: variable {} does not exist", name);
+  if (!input->variable->equalstyle(ivar))
+    error->all(FLERR, "tropdem_equilibrate: variable {} is not equal-style", name);
+  return std::atof(input->variable->retrieve(name.c_str()));
 }
 
 void EquilibrateCommand::command(int narg, char **arg)
 {
   // copies: the runs below reuse the input buffer the arguments point into
   const std::vector<std::string> a(arg, arg + narg);
-  const char *usage = "expected 'tropdem_equilibrate every N max M ufr TOL p P PTOL [below NAME X]'";
   bigint every = 0;
   int max = 0;
-  double ufr_tol = -1, p_target = -1, p_tol = -1, below_x = 0;
-  std::string below;
+  double ufr_tol = 0, p_target = 0, p_tol = 1;
+  std::string ufr, contacts, p;
+  // v_NAME: NAME
+  auto variable = [&](const std::string &kw, const std::string &ref) {
+    if (ref.compare(0, 2, "v_") != 0 || !utils::is_id(ref.substr(2)))
+      error->all(FLERR, "tropdem_equilibrate: {} {}: expected an equal-style variable v_NAME",
+                 kw, ref);
+    return ref.substr(2);
+  };
   for (size_t i = 0; i < a.size();) {
     const std::string &kw = a[i];
     auto need = [&](size_t n) {
-      if (i + n >= a.size()) error->all(FLERR, "tropdem_equilibrate: keyword {} needs {} value(s); {}", kw, n, usage);
+      if (i + n >= a.size())
+        error->all(FLERR, "tropdem_equilibrate: keyword {} needs {} value(s); {}", kw, n, USAGE);
     };
     if (kw == "every") {
       need(1);
       every = utils::bnumeric(FLERR, a[i + 1], false, lmp);
-      if (every <= 0) error->all(FLERR, "tropdem_equilibrate: every {} must be > 0", a[i + 1]);
+      if (every <= 0) error->all(FLERR, "tropdem_equilibrate: every {}: must be > 0", a[i + 1]);
       i += 2;
     } else if (kw == "max") {
       need(1);
       max = utils::inumeric(FLERR, a[i + 1], false, lmp);
-      if (max <= 0) error->all(FLERR, "tropdem_equilibrate: max {} must be > 0", a[i + 1]);
+      if (max <= 0) error->all(FLERR, "tropdem_equilibrate: max {}: must be > 0", a[i + 1]);
       i += 2;
     } else if (kw == "ufr") {
+      need(2);
+      ufr = variable(kw, a[i + 1]);
+      ufr_tol = utils::numeric(FLERR, a[i + 2], false, lmp);
+      if (ufr_tol <= 0) error->all(FLERR, "tropdem_equilibrate: ufr tolerance {}: must be > 0", a[i + 2]);
+      i += 3;
+    } else if (kw == "contacts") {
       need(1);
-      ufr_tol = utils::numeric(FLERR, a[i + 1], false, lmp);
-      if (ufr_tol <= 0) error->all(FLERR, "tropdem_equilibrate: ufr {} must be > 0", a[i + 1]);
+      contacts = variable(kw, a[i + 1]);
       i += 2;
     } else if (kw == "p") {
-      need(2);
-      p_target = utils::numeric(FLERR, a[i + 1], false, lmp);
-      p_tol = utils::numeric(FLERR, a[i + 2], false, lmp);
-      if (p_target < 0) error->all(FLERR, "tropdem_equilibrate: p {} must be >= 0 (0: no stress condition)", a[i + 1]);
-      if (p_tol <= 0) error->all(FLERR, "tropdem_equilibrate: p tolerance {} must be > 0", a[i + 2]);
-      i += 3;
-    } else if (kw == "below") {
-      need(2);
-      below = a[i + 1];
-      if (!utils::is_id(below)) error->all(FLERR, "tropdem_equilibrate: below {}: expected a variable name", below);
-      below_x = utils::numeric(FLERR, a[i + 2], false, lmp);
-      i += 3;
+      need(3);
+      p = variable(kw, a[i + 1]);
+      p_target = utils::numeric(FLERR, a[i + 2], false, lmp);
+      p_tol = utils::numeric(FLERR, a[i + 3], false, lmp);
+      if (p_target <= 0) error->all(FLERR, "tropdem_equilibrate: p target {}: must be > 0", a[i + 2]);
+      if (p_tol <= 0) error->all(FLERR, "tropdem_equilibrate: p tolerance {}: must be > 0", a[i + 3]);
+      i += 4;
     } else {
-      error->all(FLERR, "tropdem_equilibrate: unknown keyword {}; {}", kw, usage);
+      error->all(FLERR, "tropdem_equilibrate: unknown keyword {}; {}", kw, USAGE);
     }
   }
-  if (every == 0) error->all(FLERR, "tropdem_equilibrate: keyword every is required; {}", usage);
-  if (max == 0) error->all(FLERR, "tropdem_equilibrate: keyword max is required; {}", usage);
-  if (ufr_tol < 0) error->all(FLERR, "tropdem_equilibrate: keyword ufr is required; {}", usage);
-  if (p_target < 0) error->all(FLERR, "tropdem_equilibrate: keyword p is required; {}", usage);
+  if (every == 0) error->all(FLERR, "tropdem_equilibrate: keyword every is required; {}", USAGE);
+  if (max == 0) error->all(FLERR, "tropdem_equilibrate: keyword max is required; {}", USAGE);
+  if (ufr.empty()) error->all(FLERR, "tropdem_equilibrate: keyword ufr is required; {}", USAGE);
+  // the variables exist before the first chunk (an error now, not after it)
+  for (const std::string *name : {&ufr, &contacts, &p})
+    if (!name->empty() && input->variable->find(name->c_str()) < 0)
+      error->all(FLERR, "tropdem_equilibrate: variable {} does not exist", *name);
 
-  // thermo output every chunk: the variables below read computes the thermo step invoked
+  // thermo output on every chunk's last step: the variables read the computes it invoked
   input->one(fmt::format("thermo {}", every));
-  std::string end = "limit";
-  for (int chunk = 0; chunk < max; ++chunk) {
+  bool reached = false;
+  for (int chunk = 0; chunk < max && !reached; ++chunk) {
     input->one(fmt::format("run {}", every));
-    const double ufr = value("ufr");
-    const double contacts = value("ncontact");
-    double perr = 0;
-    if (p_target > 0) perr = as_substituted(std::fabs(value("p") - p_target) / p_target);
-    if ((ufr < ufr_tol || contacts == 0) && perr < p_tol) {
-      end = "equilibrium";
-      break;
-    }
-    if (!below.empty() && value(below) < below_x) {
-      end = "below";
-      break;
-    }
+    const double c = contacts.empty() ? 1.0 : value(contacts);
+    reached = tropdem::in_equilibrium(value(ufr), ufr_tol, c, p.empty() ? 0.0 : value(p),
+                                      p_target, p_tol);
   }
-  const double p = input->variable->compute_equal("v_p");
-  const double ufr = input->variable->compute_equal("v_ufr");
-  if (end == "limit" && comm->me == 0)
-    error->warning(FLERR, "tropdem_equilibrate: no equilibrium after {} chunks of {} steps: ufr {:.3g} "
-                   "(tolerance {}), p {:.6g} Pa (target {}); raise max (relax_max, comp_max)",
-                   max, every, ufr, ufr_tol, p, p_target);
+  const double u = value(ufr);
+  const std::string stress = p.empty() ? "" : fmt::format(" p {:.6g} Pa (target {})", value(p), p_target);
+  const std::string count = contacts.empty() ? "" : fmt::format(" contacts {}", value(contacts));
   if (comm->me == 0) {
-    utils::logmesg(lmp, "equilibrate: step {} ufr {:.3g} p {:.6g} Pa (target {}) contacts {}{}\n",
-                   update->ntimestep, ufr, p, p_target, value("ncontact"),
-                   end == "below" ? fmt::format(" (stopped: {} below {})", below, below_x) : "");
+    if (!reached)
+      error->warning(FLERR, "tropdem_equilibrate: no equilibrium after {} chunks of {} steps: "
+                     "ufr {:.3g} (tolerance {}){}; raise max", max, every, u, ufr_tol, stress);
+    utils::logmesg(lmp, "equilibrate: step {} ufr {:.3g}{}{}\n", update->ntimestep, u, stress, count);
   }
-  input->one("variable eq_end string " + end);
 }

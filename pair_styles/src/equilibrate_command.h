@@ -1,13 +1,11 @@
 /* -*- c++ -*- ----------------------------------------------------------
    tropdem — command tropdem_equilibrate: run in chunks until the packing is in equilibrium,
-     tropdem_equilibrate every N max M ufr TOL p P PTOL [below NAME X]
-   runs `run N` at most M times; after each chunk it stops when the unbalanced-force ratio
-   (equal-style variable ufr) is below TOL, or no contact is left (variable ncontact), and the
-   mean stress (variable p) is within PTOL x P of P (P = 0: no stress condition). With below,
-   it also stops when the equal-style variable NAME is below X (a search trial that is
-   already certainly outside its target). Sets `thermo N` (the criteria are read from the
-   thermo step's computes) and the string variable eq_end: equilibrium, below or limit.
-   Manual page: pair_styles/doc/tropdem_equilibrate.md.
+     tropdem_equilibrate every N max M ufr v_U TOL [contacts v_C] [p v_P P PTOL]
+   runs `run N` at most M times and stops after the first chunk that ends in equilibrium
+   (equilibrium.h: the unbalanced-force ratio v_U below TOL, or no contact left (v_C 0), and
+   with p the mean stress v_P within PTOL x P of P > 0). Sets `thermo N` (the variables read
+   computes the thermo output invoked on the chunk's last step). A WARNING if M chunks did not
+   reach it. Manual page: pair_styles/doc/tropdem_equilibrate.md.
 ------------------------------------------------------------------------- */
 #ifndef TROPDEM_EQUILIBRATE_COMMAND_H
 #define TROPDEM_EQUILIBRATE_COMMAND_H
