@@ -1,7 +1,7 @@
 """Stress, volume and rattlers from the dumps of a wall-cell run (fix tropdem/cell).
 
 The particle dump carries each particle's ball-wall contacts (the fix's per-atom array, named
-as decks/common/particle_colnames.in names them), so the post-processor's Love-Weber stress
+as pnames in decks/common/cell_walls.in names them), so the post-processor's Love-Weber stress
 covers the whole cell, V sigma = sum_pairs f (x) d + sum_wall-contacts f (x) (x - x_c), with V
 the volume between the wall planes (thermo). Independent expectations:
 

@@ -520,6 +520,21 @@ def test_target_fine_reaches_the_fine_share(tmp_path):
     assert int(last[last.index("overlaps") + 1]) == s["overlaps"]
 
 
+def test_target_fine_limit_on_an_unplaceable_count_prepares_the_closest_trial(tmp_path):
+    """fine_trials 2, target 0.70 (quick): trial 1 (120 pairs) gives 0.775, trial 2 (200) cannot
+    be placed and is the last: the search keeps 120, the closest trial that ran, with a WARNING,
+    and the deck generates it again (its state is gone): the sample is trial 1's."""
+    runs = tmp_path / "runs"
+    proc = run_deck("prepare", runs, target_fine=0.70, fine_tol=0.01, fine_trials=2)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("fine search: trial")]
+    assert len(lines) == 2 and "overlaps 120 -> fine share" in lines[0] and "not placed" in lines[1]
+    first = float(lines[0].split("fine share ")[1].split()[0])
+    warn = [ln for ln in proc.stdout.splitlines() if ln.startswith("WARNING")]
+    assert len(warn) == 1 and "tropdem_search overlaps: 2 trials" in warn[0] and "keeping trial 120" in warn[0]
+    s = summary(sample_base(runs).with_suffix(".json"))
+    assert s["overlaps"] == 120 and s["fine_fraction"] == pytest.approx(first, abs=5e-7)
+
+
 @pytest.mark.parametrize("var, value", [("target_fine", 1.2), ("target_fine", -0.1), ("target_e", -1)])
 def test_bad_targets_stop_early(tmp_path, var, value):
     proc = run_deck("prepare", tmp_path / "runs", check=False, **{var: value})

@@ -3,7 +3,7 @@
    single(), columns 3.. of compute contact/local (after id1 id2) and of the contact dump.
    This table is the one source of their order, names and units: the pair fills them by
    these indices, compute contact/phases reads them by name, and tests/test_layouts.py checks
-   decks/common/contact_colnames.in, postprocess/tropdem_post/contacts.py, the tests and the
+   the decks' contact dump names (cnames, decks/common/system.in), postprocess/tropdem_post/contacts.py, the tests and the
    manual pages (pair_granular_tropdem.md, compute_contact_local.md) against it.
    Forces and moments act on atom 1 (i), the branch vector is x_1 − x_2 (minimum image).
 ------------------------------------------------------------------------- */

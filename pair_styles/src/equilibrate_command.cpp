@@ -13,6 +13,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -27,11 +28,9 @@ const char *USAGE = "expected 'tropdem_equilibrate every N max M ufr v_U TOL [co
 // the value of equal-style variable NAME as ${NAME} gives it (15 significant digits)
 double EquilibrateCommand::value(const std::string &name)
 {
-  const int ivar = input->variable->find(name.c_str());
-  if (ivar < 0) error->all(FLERR, "tropdem_equilibrate: variable {} does not exist", name);
-  if (!input->variable->equalstyle(ivar))
-    error->all(FLERR, "tropdem_equilibrate: variable {} is not equal-style", name);
-  return std::atof(input->variable->retrieve(name.c_str()));
+  const char *text = input->variable->retrieve(name.c_str());
+  if (!text) error->all(FLERR, "tropdem_equilibrate: variable {} does not exist", name);
+  return std::atof(text);
 }
 
 void EquilibrateCommand::command(int narg, char **arg)
@@ -90,10 +89,16 @@ void EquilibrateCommand::command(int narg, char **arg)
   if (every == 0) error->all(FLERR, "tropdem_equilibrate: keyword every is required; {}", USAGE);
   if (max == 0) error->all(FLERR, "tropdem_equilibrate: keyword max is required; {}", USAGE);
   if (ufr.empty()) error->all(FLERR, "tropdem_equilibrate: keyword ufr is required; {}", USAGE);
-  // the variables exist before the first chunk (an error now, not after it)
-  for (const std::string *name : {&ufr, &contacts, &p})
-    if (!name->empty() && input->variable->find(name->c_str()) < 0)
-      error->all(FLERR, "tropdem_equilibrate: variable {} does not exist", *name);
+  // the variables are checked before the first chunk (an error now, not after it)
+  const std::pair<const char *, const std::string *> refs[] = {{"ufr", &ufr}, {"contacts", &contacts}, {"p", &p}};
+  for (const auto &ref : refs) {
+    if (ref.second->empty()) continue;
+    const int ivar = input->variable->find(ref.second->c_str());
+    if (ivar < 0)
+      error->all(FLERR, "tropdem_equilibrate: {} v_{}: variable {} does not exist", ref.first, *ref.second, *ref.second);
+    if (!input->variable->equalstyle(ivar))
+      error->all(FLERR, "tropdem_equilibrate: {} v_{}: variable {} is not equal-style", ref.first, *ref.second, *ref.second);
+  }
 
   // thermo output on every chunk's last step: the variables read the computes it invoked
   input->one(fmt::format("thermo {}", every));

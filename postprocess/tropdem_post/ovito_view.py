@@ -53,7 +53,7 @@ def contact_columns(pattern: str | os.PathLike[str]) -> list[str]:
     missing = [c for c in BOND_PROPERTIES if c not in names]
     if missing:
         raise InputError(first, f"no column {' '.join(missing)}: the contact dump needs the "
-                         "particle ids of each pair (decks/common/contact_colnames.in)")
+                         "particle ids of each pair (cnames in decks/common/system.in)")
     return [BOND_PROPERTIES.get(n, n) for n in names]
 
 

@@ -7,7 +7,7 @@ import numpy as np
 from .contacts import ContactFrame
 from .labtest import axisymmetric_pq
 
-# columns fix tropdem/cell gives the particle dumps (decks/common/particle_columns.in):
+# columns fix tropdem/cell gives the particle dumps (pcols in decks/common/cell_walls.in):
 # wall force on the particle, its wall virial wv_ab = Σ f_a (x − x_c)_b, number of wall contacts
 WALL_FORCE = ("wfx", "wfy", "wfz")
 WALL_VIRIAL = tuple(f"wv{a}{b}" for a in "xyz" for b in "xyz")
