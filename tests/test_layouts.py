@@ -178,7 +178,7 @@ def test_cell_per_atom_columns_in_the_decks():
         [*WALL_FORCE, *WALL_VIRIAL, WALL_CONTACTS]
 
 
-# the decks' summary keys (summary.in, lab_finish.in) of compute contact/phases' values
+# the decks' summary keys (sample_save.in, lab_finish.in) of compute contact/phases' values
 PHASE_SUMMARY_KEYS = {"contacts_coarse": "nc", "contacts_fine": "nf", "contacts_attraction": "ngap",
                       "registry_pairs": "nreg", "rattlers": "nr", "fine_fraction": "fine_fraction",
                       "Z": "z", "Z_coarse": "zc", "Z_fine": "zf", "Zm": "zm", "Zm_coarse": "zmc",
