@@ -84,7 +84,7 @@ constexpr double INF = std::numeric_limits<double>::infinity();
 // ---------------------------------------------------------------------------------------
 // The decks' options and their physical ranges: the one table. `tropdem_deck check TEST`
 // checks it, `tropdem_deck ranges FILE` writes it (decks/README.md holds that text, compared
-// by tests/test_reliability.py). tests: the decks an option is checked for ("all": every deck,
+// by tests/decks/test_run_safety.py). tests: the decks an option is checked for ("all": every deck,
 // the sample parameters included, since a lab deck prepares its missing sample).
 // rule: a relation to other options, checked in DeckCommand::check (named there by option).
 enum Kind { REAL, INT, CHOICE };
@@ -799,7 +799,6 @@ void DeckCommand::run(const std::string &dir, const std::string &resume,
       var->set("reprepare string no");
       input->file(prepare.c_str());
       input->one("clear");
-      var->set("eq_thermo delete");
     }
     if (me == 0) rf::remove_outputs(dir);
     var->set(fmt::format("rundir string {}", dir));

@@ -3,9 +3,10 @@
 ------------------------------------------------------------------------- */
 #include "search_command.h"
 
+#include "calibration.h"
+#include "comm.h"
 #include "error.h"
 #include "input.h"
-#include "root_search.h"
 #include "utils.h"
 
 #include <map>
@@ -14,25 +15,28 @@
 #include <utility>
 
 using namespace LAMMPS_NS;
-using tropdem::RootSearch;
+using tropdem::Calibration;
 
 namespace {
 
+// a search and its first trial as given (an inactive search's one trial, passed on verbatim)
+struct Search {
+  std::unique_ptr<Calibration> cal;
+  std::string x0;
+  double target = 0, tol = 0;
+};
+
 // one search per (LAMMPS instance, ID); the trials `clear` the instance, not the plugin
-std::map<std::pair<const LAMMPS *, std::string>, std::unique_ptr<RootSearch>> &searches()
+std::map<std::pair<const LAMMPS *, std::string>, Search> &searches()
 {
-  static std::map<std::pair<const LAMMPS *, std::string>, std::unique_ptr<RootSearch>> all;
+  static std::map<std::pair<const LAMMPS *, std::string>, Search> all;
   return all;
 }
 
-const char *status_name(RootSearch::Status s)
+const char *status_name(Calibration::Status s)
 {
-  switch (s) {
-    case RootSearch::Status::Trial: return "trial";
-    case RootSearch::Status::Done: return "done";
-    case RootSearch::Status::Unreachable: return "unreachable";
-    case RootSearch::Status::Stalled: return "stalled";
-  }
+  if (s == Calibration::Status::Done) return "done";
+  if (s == Calibration::Status::Unreachable) return "unreachable";
   return "trial";
 }
 
@@ -40,19 +44,20 @@ const char *status_name(RootSearch::Status s)
 
 void SearchCommand::command(int narg, char **arg)
 {
-  if (narg < 2) error->all(FLERR, "tropdem_search: expected 'tropdem_search ID start ...' or 'tropdem_search ID result X F'");
+  if (narg < 2) error->all(FLERR, "tropdem_search: expected 'tropdem_search ID start|result|fail ...'");
   const std::string id = arg[0];
   if (!utils::is_id(id)) error->all(FLERR, "tropdem_search: ID {} must be letters, digits and _", id);
   const std::string action = arg[1];
   auto key = std::make_pair(static_cast<const LAMMPS *>(lmp), id);
-  RootSearch *s = nullptr;
+  Search *s = nullptr;
+  const bool me0 = comm->me == 0;
 
   if (action == "start") {
     if (narg < 3) error->all(FLERR, "tropdem_search start: missing X0");
     const double x0 = utils::numeric(FLERR, arg[2], false, lmp);
     double target = 0, tol = -1, xmin = 0, xmax = -1;
-    int slope = 0;
-    bool integer = false, have_target = false, have_min = false;
+    int slope = 0, max_trials = 0;
+    bool integer = false, have_target = false, have_min = false, active = true;
     for (int i = 3; i < narg; i += 2) {
       const std::string kw = arg[i];
       if (i + 1 >= narg) error->all(FLERR, "tropdem_search start: keyword {} needs a value", kw);
@@ -61,7 +66,6 @@ void SearchCommand::command(int narg, char **arg)
         have_target = true;
       } else if (kw == "tol") {
         tol = utils::numeric(FLERR, arg[i + 1], false, lmp);
-        if (tol <= 0) error->all(FLERR, "tropdem_search start: tol {} must be > 0", arg[i + 1]);
       } else if (kw == "min") {
         xmin = utils::numeric(FLERR, arg[i + 1], false, lmp);
         have_min = true;
@@ -74,48 +78,69 @@ void SearchCommand::command(int narg, char **arg)
         else error->all(FLERR, "tropdem_search start: slope {}: expected +1 or -1", v);
       } else if (kw == "integer") {
         integer = utils::logical(FLERR, arg[i + 1], false, lmp) == 1;
+      } else if (kw == "trials") {
+        max_trials = utils::inumeric(FLERR, arg[i + 1], false, lmp);
+        if (max_trials <= 0) error->all(FLERR, "tropdem_search start: trials {}: must be > 0", arg[i + 1]);
+      } else if (kw == "active") {
+        active = utils::logical(FLERR, arg[i + 1], false, lmp) == 1;
       } else {
         error->all(FLERR, "tropdem_search start: unknown keyword {}", kw);
       }
     }
     if (!have_target) error->all(FLERR, "tropdem_search start: keyword target is required");
-    if (tol <= 0) error->all(FLERR, "tropdem_search start: keyword tol is required");
+    if (tol <= 0) error->all(FLERR, "tropdem_search start: keyword tol is required (> 0)");
     if (!have_min || xmax < 0) error->all(FLERR, "tropdem_search start: keywords min and max are required");
     if (xmax <= xmin) error->all(FLERR, "tropdem_search start: max {} must exceed min {}", xmax, xmin);
     if (slope == 0) error->all(FLERR, "tropdem_search start: keyword slope is required (+1: f rises with x, -1: it falls)");
-    if (x0 < xmin || x0 > xmax) error->all(FLERR, "tropdem_search start: X0 {} outside [min, max] = [{}, {}]", x0, xmin, xmax);
+    // (an inactive search's one trial need not lie in the range it would search)
+    if (active && (x0 < xmin || x0 > xmax))
+      error->all(FLERR, "tropdem_search start: X0 {} outside [min, max] = [{}, {}]", x0, xmin, xmax);
     auto &slot = searches()[key];
-    slot = std::make_unique<RootSearch>(target, tol, xmin, xmax, slope, integer);
-    slot->start(x0);
-    s = slot.get();
-  } else if (action == "result") {
-    if (narg != 4) error->all(FLERR, "tropdem_search result: expected 'tropdem_search {} result X F'", id);
+    slot.cal = std::make_unique<Calibration>(target, tol, xmin, xmax, slope, integer, x0, active,
+                                             max_trials);
+    slot.x0 = arg[2];
+    slot.target = target;
+    slot.tol = tol;
+    s = &slot;
+  } else if (action == "result" || action == "fail") {
+    const int want = action == "result" ? 4 : 3;
+    if (narg != want)
+      error->all(FLERR, "tropdem_search {}: expected 'tropdem_search {} {}'", action, id,
+                 action == "result" ? "result X F" : "fail X");
     auto it = searches().find(key);
-    if (it == searches().end()) error->all(FLERR, "tropdem_search result: no search {} started", id);
-    s = it->second.get();
-    if (s->status() != RootSearch::Status::Trial)
-      error->all(FLERR, "tropdem_search result: search {} has ended ({})", id, status_name(s->status()));
+    if (it == searches().end()) error->all(FLERR, "tropdem_search {}: no search {} started", action, id);
+    s = &it->second;
+    Calibration &c = *s->cal;
+    if (c.status() != Calibration::Status::Trial)
+      error->all(FLERR, "tropdem_search {}: search {} has ended ({})", action, id, status_name(c.status()));
     const double x = utils::numeric(FLERR, arg[2], false, lmp);
-    const double f = utils::numeric(FLERR, arg[3], false, lmp);
-    s->result(x, f);
-  } else if (action == "fail") {
-    if (narg != 3) error->all(FLERR, "tropdem_search fail: expected 'tropdem_search {} fail X'", id);
-    auto it = searches().find(key);
-    if (it == searches().end()) error->all(FLERR, "tropdem_search fail: no search {} started", id);
-    s = it->second.get();
-    if (s->status() != RootSearch::Status::Trial)
-      error->all(FLERR, "tropdem_search fail: search {} has ended ({})", id, status_name(s->status()));
-    s->fail(utils::numeric(FLERR, arg[2], false, lmp));
+    if (action == "result") c.result(x, utils::numeric(FLERR, arg[3], false, lmp));
+    else c.fail(x);
+    const auto end = c.end();
+    if (end == Calibration::End::Stalled && me0)
+      error->warning(FLERR, "tropdem_search {}: the bracket closed between neighbouring counts "
+                     "without a value within {} of {}; keeping the last trial {:.10g} (value {:.6g})",
+                     id, s->tol, s->target, c.next(), c.kept_value());
+    if (end == Calibration::End::Limit && c.status() == Calibration::Status::Done && me0)
+      error->warning(FLERR, "tropdem_search {}: {} trials without a value within {} of {}; "
+                     "keeping trial {:.10g} (value {:.6g}); raise its limit (trials {})", id,
+                     c.trials(), s->tol, s->target, c.next(), c.kept_value(), c.trials());
+    if (end == Calibration::End::Limit && c.status() == Calibration::Status::Unreachable)
+      error->all(FLERR, "tropdem_search {}: none of its {} trials could be run (the last: {:.10g}); "
+                 "raise its limit (trials {})", id, c.trials(), x, c.trials());
   } else {
     error->all(FLERR, "tropdem_search: unknown action {} (expected start, result or fail)", action);
   }
 
-  input->one(fmt::format("variable {}_next string {:.10g}", id, s->next()));
-  input->one(fmt::format("variable {}_status string {}", id, status_name(s->status())));
-  input->one(fmt::format("variable {}_trials string {}", id, s->trials()));
-  input->one(fmt::format("variable {}_xmax string {:.10g}", id, s->x_max()));
-  if (s->trials() > 0) {
-    input->one(fmt::format("variable {}_fmin string {:.6g}", id, s->f_min()));
-    input->one(fmt::format("variable {}_fmax string {:.6g}", id, s->f_max()));
+  const Calibration &c = *s->cal;
+  const std::string next = c.active() ? fmt::format("{:.10g}", c.next()) : s->x0;
+  input->one(fmt::format("variable {}_next string {}", id, next));
+  input->one(fmt::format("variable {}_status string {}", id, status_name(c.status())));
+  input->one(fmt::format("variable {}_trials string {}", id, c.trials()));
+  input->one(fmt::format("variable {}_xmax string {:.10g}", id, c.x_max()));
+  if (c.trials() > 0) {
+    const bool any = c.f_min() <= c.f_max();    // (only fails so far: no value met)
+    input->one(fmt::format("variable {}_fmin string {}", id, any ? fmt::format("{:.6g}", c.f_min()) : "none"));
+    input->one(fmt::format("variable {}_fmax string {}", id, any ? fmt::format("{:.6g}", c.f_max()) : "none"));
   }
 }
