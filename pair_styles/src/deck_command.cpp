@@ -231,18 +231,7 @@ bool is_file(const std::string &p)
   return stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-std::vector<std::string> entries(const std::string &dir)
-{
-  std::vector<std::string> out;
-  DIR *d = opendir(dir.c_str());
-  if (!d) return out;
-  while (struct dirent *e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..") out.push_back(n);
-  }
-  closedir(d);
-  return out;
-}
+using tropdem::run_folder::entries;
 
 // remove the files of a folder and the folder (one level: the decks' folders hold files)
 void remove_folder(const std::string &dir)

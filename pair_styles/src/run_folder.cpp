@@ -20,8 +20,6 @@
 namespace tropdem {
 namespace run_folder {
 
-namespace {
-
 std::vector<std::string> entries(const std::string &dir)
 {
   std::vector<std::string> out;
@@ -35,6 +33,8 @@ std::vector<std::string> entries(const std::string &dir)
   std::sort(out.begin(), out.end());
   return out;
 }
+
+namespace {
 
 // NAME = PREFIX<digits>SUFFIX: the number in *n
 bool numbered(const std::string &name, const std::string &prefix, const std::string &suffix,

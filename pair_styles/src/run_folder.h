@@ -7,6 +7,7 @@
 #define TROPDEM_RUN_FOLDER_H
 
 #include <string>
+#include <vector>
 
 namespace tropdem {
 namespace run_folder {
@@ -44,6 +45,9 @@ std::string key_difference(const std::string &was, const std::string &now);
 
 // the contents of FILE ("" if it cannot be read); false in *ok then
 std::string read_text(const std::string &file, bool *ok = nullptr);
+
+// the names in DIR (no . and ..), sorted; empty if DIR cannot be read
+std::vector<std::string> entries(const std::string &dir);
 
 }    // namespace run_folder
 }    // namespace tropdem
