@@ -315,6 +315,24 @@ void DeckCommand::command(int narg, char **arg)
                "PREPARE|none, runkey DIR yes|no name value ..., finish DIR or grains)", what);
 }
 
+namespace {
+
+// the words of a line 'variable NAME index VALUE ...' (comment cut), else none. Only such
+// lines are split: cutting the comment of another line can leave an open quote (print "# x"),
+// which utils::split_words of LAMMPS 4 Feb 2025 does not survive
+std::vector<std::string> index_line(std::string line)
+{
+  const auto start = line.find_first_not_of(" \t");
+  if (start == std::string::npos || line.compare(start, 9, "variable ") != 0) return {};
+  const auto hash = line.find('#');
+  if (hash != std::string::npos) line.erase(hash);
+  auto words = utils::split_words(line);
+  if (words.size() < 4 || words[2] != "index") return {};
+  return words;
+}
+
+}    // namespace
+
 void DeckCommand::options(int narg, char **arg)
 {
   if (narg < 1) error->all(FLERR, "tropdem_deck options: expected FILE [FILE ...]");
@@ -326,10 +344,8 @@ void DeckCommand::options(int narg, char **arg)
     if (!in) error->all(FLERR, "tropdem_deck options: cannot read file {}", arg[f]);
     std::string line;
     while (std::getline(in, line)) {
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.erase(hash);
-      const auto words = utils::split_words(line);
-      if (words.size() >= 4 && words[0] == "variable" && words[2] == "index" &&
+      const auto words = index_line(line);
+      if (words.size() >= 4 &&
           !known.count(words[1])) {
         known[words[1]] = words[3];
         order.push_back(words[1]);
@@ -411,10 +427,8 @@ void DeckCommand::options(int narg, char **arg)
     std::ifstream in(file);
     std::string line;
     while (std::getline(in, line)) {
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line.erase(hash);
-      const auto words = utils::split_words(line);
-      if (words.size() == 4 && words[0] == "variable" && words[2] == "index")
+      const auto words = index_line(line);
+      if (words.size() == 4)
         input->one(fmt::format("variable {} index {}", words[1], words[3]));
     }
   }
