@@ -37,60 +37,64 @@ samples:
   ov2000: {overlaps: {paper: 2000, quick: 120}}
   #
   # The mixture samples: 2000 overlapping pairs, the most of the Fig. 5 series. With the paper
-  # preset's registry (PFC's contact list, docs/model.md §6) and generation fraction 0.35, the
-  # fine share at e = 0.71 is the paper's 71 % (Fig. 8; measured at 1500 pairs, seed 12345:
-  # 71.4 %, validation/skeleton.md); under that rule the overlaps hardly move it, the fraction
-  # does. (Measured with the earlier `touched` rule at N = 1000-2000: validation/fine_share.md.)
+  # preset's registry (PFC's contact list, docs/model.md §6) the overlaps hardly move the fine
+  # share, the generation fraction does: mix_e071 searches the fraction for the paper's 71 %
+  # (Fig. 8, manuscript lines 255-256; target_fine, fine_knob fraction of the paper preset) on
+  # each seed, then mu_comp for e = 0.71 (first trial 0.23: the friction the fraction 0.35 gave
+  # e = 0.71 with on seeds 12345, 777, 4242, validation/skeleton.md). Every other mixture sample
+  # is made from its seed's mix_e071 cloud (cloud_of: the overlaps and fraction its
+  # preparation used, read from its .json). (Measured with the earlier `touched` rule at
+  # N = 1000-2000: validation/fine_share.md.)
   # Table 1 drained, e = 0.71
-  mix_e071:    {overlaps: {paper: 2000}, target_e: {paper: 0.71}}
+  mix_e071:    {overlaps: {paper: 2000}, target_fine: {paper: 0.71}, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}}
   # Fig. 7's pure samples: the paper gives e = 0.71 for the mixture only (Table 1, lines
   # 263-264), and the void ratio "is controlled by changing the friction coefficient during the
   # compaction" (line 209): the all-coarse and all-fine samples are made from the mixture's
   # generated cloud (same seed, overlaps and fraction) with the mixture's compaction friction
-  # (compaction_of: the mu_comp its preparation used, read from its .json of the same seed);
+  # (compaction_of: the overlaps, fraction and mu_comp its preparation used, its .json);
   # their e is what that gives, reported (measured at paper size, d272220: coarse 0.599, fine 0.751)
-  coarse_mix:  {phase: coarse, overlaps: {paper: 2000}, compaction_of: mix_e071}
-  fine_mix:    {phase: fine, overlaps: {paper: 2000}, compaction_of: mix_e071}
+  coarse_mix:  {phase: coarse, compaction_of: mix_e071}
+  fine_mix:    {phase: fine, compaction_of: mix_e071}
   # Fig. 13, the second reading: the mixture prepared with the fine contacts' mu_r = 0.05
-  mix_e071_mur005: {overlaps: {paper: 2000}, target_e: {paper: 0.71}, mur_f: 0.05}
+  mix_e071_mur005: {cloud_of: mix_e071, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}, mur_f: 0.05}
   # Figs. 10-11: three F0/D0 combinations (the paper does not list them; ours: half, Table 2,
   # double), e = 0.71, the same overlaps as the mixture (the fine share is what F0/D0 change)
-  f0d0_half:   {overlaps: {paper: 2000}, f0: 0.75, d0: 0.25e-3, target_e: {paper: 0.71}}
-  f0d0_table2: {overlaps: {paper: 2000}, f0: 1.5, d0: 0.5e-3, target_e: {paper: 0.71}}
-  f0d0_double: {overlaps: {paper: 2000}, f0: 3.0, d0: 1.0e-3, target_e: {paper: 0.71}}
+  f0d0_half:   {cloud_of: mix_e071, f0: 0.75, d0: 0.25e-3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}}
+  f0d0_table2: {cloud_of: mix_e071, f0: 1.5, d0: 0.5e-3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}}
+  f0d0_double: {cloud_of: mix_e071, f0: 3.0, d0: 1.0e-3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}}
   # Fig. 15: oedometer, real e 1.06 and 1.51 through the factor 1.6 of Table 1; loaded until
   # p' = oedo_max (3 MPa: the paper compares up to p' = 3 MPa), unloaded to p0
-  oedo_e066: {overlaps: {paper: 2000}, target_e: {paper: 0.6625}}
+  oedo_e066: {cloud_of: mix_e071, target_e: {paper: 0.6625}}
   # (real 1.51 -> 0.944 cannot be made at paper size: compaction at 100 kPa with mu_comp
   # 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.903 / 0.896 / 0.879 / 0.895 / 0.890, measured at
   # commit 0331a47; the looser sample is the preset's compaction, mu_comp 0.4, e = 0.903)
-  oedo_e090: {overlaps: {paper: 2000}}
+  oedo_e090: {cloud_of: mix_e071}
   # Fig. 16: drained, e = 0.71, three confining pressures (the paper does not list them; ours)
-  mix_e071_p200: {p0: 200e3, overlaps: {paper: 2000}, target_e: {paper: 0.71}}
+  mix_e071_p200: {cloud_of: mix_e071, p0: 200e3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}}
   # at 400 kPa e = 0.71 cannot be made: measured at paper size (fast level, commit bba418d),
   # mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 give e = 0.694 / 0.688 / 0.686 / 0.682 / 0.695 (the soft
   # fine contacts, E_f = 30 MPa, close the packing whatever the compaction friction); this
   # sample is the preset's compaction (mu_comp 0.4, e = 0.694)
-  mix_p400:      {p0: 400e3, overlaps: {paper: 2000}}
+  mix_p400:      {cloud_of: mix_e071, p0: 400e3}
   # Figs. 17-18: undrained at 100, 300, 510 kPa; Fig. 17 e = 0.69, Fig. 18 e = 0.82 (Table 1
   # gives 0.66-0.82; the second void ratio is our choice). Compaction at p0 with mu_comp 0.4
   # gives e = 0.903 at 100 kPa and 0.694 at 400 kPa (measured, paper size), and a larger
   # mu_comp does not loosen the packing at 400 kPa (mix_p400 above): 0.69 cannot be made at
   # 510 kPa, nor 0.82 at 300 and 510 kPa. Those samples are the preset's compaction (mu_comp
   # 0.4) at their p0, and the looser series has no 300 / 510 kPa runs (the same samples).
-  und_e069_p100: {p0: 100e3, overlaps: {paper: 2000}, target_e: {paper: 0.69}}
-  und_e069_p300: {p0: 300e3, overlaps: {paper: 2000}, target_e: {paper: 0.69}}
-  und_p510:      {p0: 510e3, overlaps: {paper: 2000}}
-  und_e082_p100: {p0: 100e3, overlaps: {paper: 2000}, target_e: {paper: 0.82}}
+  und_e069_p100: {cloud_of: mix_e071, p0: 100e3, target_e: {paper: 0.69}}
+  und_e069_p300: {cloud_of: mix_e071, p0: 300e3, target_e: {paper: 0.69}}
+  und_p510:      {cloud_of: mix_e071, p0: 510e3}
+  und_e082_p100: {cloud_of: mix_e071, p0: 100e3, target_e: {paper: 0.82}}
   # Figs. 19-20: cyclic, e = 0.62, 100 kPa
-  cyc_e062: {overlaps: {paper: 2000}, target_e: {paper: 0.62}}
+  cyc_e062: {cloud_of: mix_e071, target_e: {paper: 0.62}}
 
   # issue 26 item 4 (validation/skeleton.md, not a figure group): the mixture samples under the
   # earlier registry rule (every pair that touched), the same clouds (seed, overlaps, fraction)
-  mix_e071_touched:        {overlaps: {paper: 2000}, target_e: {paper: 0.71}, registry_rule: touched}
-  mix_e071_mur005_touched: {overlaps: {paper: 2000}, target_e: {paper: 0.71}, registry_rule: touched, mur_f: 0.05}
-  f0d0_half_touched:   {overlaps: {paper: 2000}, f0: 0.75, d0: 0.25e-3, target_e: {paper: 0.71}, registry_rule: touched}
-  f0d0_double_touched: {overlaps: {paper: 2000}, f0: 3.0, d0: 1.0e-3, target_e: {paper: 0.71}, registry_rule: touched}
+  mix_e071_touched:        {cloud_of: mix_e071, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}, registry_rule: touched}
+  mix_e071_mur005_touched: {cloud_of: mix_e071, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}, registry_rule: touched, mur_f: 0.05}
+  f0d0_half_touched:   {cloud_of: mix_e071, f0: 0.75, d0: 0.25e-3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}, registry_rule: touched}
+  f0d0_double_touched: {cloud_of: mix_e071, f0: 3.0, d0: 1.0e-3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}, registry_rule: touched}
 
 # lab runs: sample, deck, test variables (on top of the sample's), a label for the figures
 runs:

@@ -27,11 +27,12 @@ class Calibration {
   enum class Status { Trial, Done, Unreachable };
   enum class End { None, Reached, Inactive, Stalled, Limit };
 
-  // max_trials 0: no limit
+  // max_trials 0: no limit; dfdx 0: no expected slope for the first step (root_search.h)
   Calibration(double target, double tol, double xmin, double xmax, int slope, bool integer,
-              double x0, bool active, int max_trials) :
+              double x0, bool active, int max_trials, double dfdx = 0.0) :
       root_(target, tol, xmin, xmax, slope, integer), target_(target), max_trials_(max_trials)
   {
+    root_.set_dfdx(dfdx);
     if (active) {
       root_.start(x0);
     } else {

@@ -147,6 +147,9 @@ const Option OPTIONS[] = {
   {"fine_tol", "all", REAL, 0, 1, true, true, "", "", ""},
   {"fine_trials", "all", INT, 1, INF, false, false, "", "", ""},
   {"overlaps_max", "all", INT, 1, INF, false, false, "", "<= N / 2", ""},
+  {"fine_knob", "all", CHOICE, 0, 0, false, false, "overlaps fraction", "", "what target_fine searches"},
+  {"fraction_min", "all", REAL, 0, 0.45, true, false, "", "< fraction_max; <= fraction with target_fine", "random addition places up to 0.45"},
+  {"fraction_max", "all", REAL, 0, 0.45, true, false, "", ">= fraction with target_fine", "random addition places up to 0.45"},
   {"relax_chunk", "all", INT, 1, INF, false, false, "", "", "steps"},
   {"relax_max", "all", INT, 1, INF, false, false, "", "", "chunks"},
   {"comp_chunk", "all", INT, 1, INF, false, false, "", "", "steps"},
@@ -596,6 +599,17 @@ void DeckCommand::check(const std::string &test)
   if (have("target_fine") && value("target_fine") > 0 && text("phase") != "registry")
     fail(fmt::format("-var target_fine {}: needs -var phase registry (a pure sample has one "
                      "contact set)", text("target_fine")));
+  if (have("fraction_min") && have("fraction_max") &&
+      !(value("fraction_min") < value("fraction_max")))
+    fail(fmt::format("-var fraction_min {}: must be < fraction_max = {}", text("fraction_min"),
+                     text("fraction_max")));
+  if (have("target_fine") && value("target_fine") > 0 && have("fine_knob") &&
+      text("fine_knob") == "fraction" && have("fraction") && have("fraction_min") &&
+      have("fraction_max") &&
+      (value("fraction") < value("fraction_min") || value("fraction") > value("fraction_max")))
+    fail(fmt::format("-var fraction {}: the first trial of target_fine (fine_knob fraction) must "
+                     "lie in [fraction_min, fraction_max] = [{}, {}]", text("fraction"),
+                     text("fraction_min"), text("fraction_max")));
   for (const char *n : {"overlaps", "overlaps_max"})
     if (have(n) && have("N") && value(n) > std::floor(value("N") / 2))
       fail(fmt::format("-var {} {}: must be <= N / 2 = {} (each sphere in one pair at most)", n,

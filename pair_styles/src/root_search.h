@@ -5,6 +5,8 @@
    overlapping pairs. Each trial costs minutes, so the search spends as few as it can:
    - before a bracket exists it steps outward (x doubled up to max, or towards min), by the
      secant through the last two trials where they lie on the same side, bounded to a factor 2;
+     after the first trial, given an expected slope df/dx (dfdx: a measured typical value), by
+     the Newton step with it, bounded the same way (one trial saved where f is near linear);
    - once f(lo) < target < f(hi), regula falsi with the Illinois modification (the endpoint
      kept twice in a row has its residual halved), so that neither end sticks as in plain
      regula falsi and convergence is superlinear on smooth f; integer x keeps strictly inside.
@@ -29,6 +31,9 @@ class RootSearch {
       integer_(integer)
   {
   }
+
+  // an expected df/dx for the first step (0: none; its sign must be the slope's)
+  void set_dfdx(double dfdx) { dfdx_ = dfdx; }
 
   // the first trial
   double start(double x0)
@@ -63,7 +68,13 @@ class RootSearch {
       side_ = 1;
     }
     const bool same_side = has_prev_ && ((gprev_ < 0) == (g < 0)) && gprev_ != g && xprev_ != x;
-    const double secant = same_side ? x - g * (x - xprev_) / (g - gprev_) : 0.0;
+    const bool first = !has_prev_;
+    double secant = same_side ? x - g * (x - xprev_) / (g - gprev_) : 0.0;
+    bool have_step = same_side;
+    if (first && dfdx_ != 0.0) {    // the Newton step with the expected slope
+      secant = x - (f - target_) / dfdx_;
+      have_step = true;
+    }
     has_prev_ = true;
     xprev_ = x;
     gprev_ = g;
@@ -83,7 +94,7 @@ class RootSearch {
     if (has_lo_) {    // every trial so far below the target: larger x
       if (x >= xmax_) return status_ = Status::Unreachable;
       double xn = x > 0 ? 2.0 * x : xmax_;
-      if (same_side && secant > x) xn = std::min(secant, xn);
+      if (have_step && secant > x) xn = std::min(secant, xn);
       if (failed_) xn = std::min(xn, 0.5 * (x + xmax_));    // bisect towards the frontier
       next_ = snap(std::min(xn, xmax_));
       if (next_ <= x) next_ = std::min(x + 1.0, xmax_);    // integer steps at small x
@@ -92,7 +103,7 @@ class RootSearch {
     // every trial so far above the target: smaller x
     if (x <= xmin_) return status_ = Status::Unreachable;
     double xn = x > 0 && xmin_ >= 0 ? std::max(0.5 * x, xmin_) : 0.5 * (x + xmin_);
-    if (same_side && secant < x) xn = std::max(secant, xn);
+    if (have_step && secant < x) xn = std::max(secant, xn);
     next_ = snap(std::max(xn, xmin_));
     if (next_ >= x) next_ = std::max(x - 1.0, xmin_);
     return status_ = Status::Trial;
@@ -128,6 +139,7 @@ class RootSearch {
   double snap(double x) const { return integer_ ? std::round(x) : x; }
 
   double target_, tol_, xmin_, xmax_;
+  double dfdx_ = 0.0;
   int slope_;
   bool integer_;
   bool has_lo_ = false, has_hi_ = false, has_prev_ = false, failed_ = false;

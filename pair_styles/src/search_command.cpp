@@ -57,6 +57,7 @@ void SearchCommand::command(int narg, char **arg)
     const double x0 = utils::numeric(FLERR, arg[2], false, lmp);
     double target = 0, tol = -1, xmin = 0, xmax = -1;
     int slope = 0, max_trials = 0;
+    double dfdx = 0.0;
     bool integer = false, have_target = false, have_min = false, active = true;
     for (int i = 3; i < narg; i += 2) {
       const std::string kw = arg[i];
@@ -81,6 +82,9 @@ void SearchCommand::command(int narg, char **arg)
       } else if (kw == "trials") {
         max_trials = utils::inumeric(FLERR, arg[i + 1], false, lmp);
         if (max_trials <= 0) error->all(FLERR, "tropdem_search start: trials {}: must be > 0", arg[i + 1]);
+      } else if (kw == "dfdx") {
+        dfdx = utils::numeric(FLERR, arg[i + 1], false, lmp);
+        if (dfdx == 0.0) error->all(FLERR, "tropdem_search start: dfdx {}: must not be 0", arg[i + 1]);
       } else if (kw == "active") {
         active = utils::logical(FLERR, arg[i + 1], false, lmp) == 1;
       } else {
@@ -92,12 +96,14 @@ void SearchCommand::command(int narg, char **arg)
     if (!have_min || xmax < 0) error->all(FLERR, "tropdem_search start: keywords min and max are required");
     if (xmax <= xmin) error->all(FLERR, "tropdem_search start: max {} must exceed min {}", xmax, xmin);
     if (slope == 0) error->all(FLERR, "tropdem_search start: keyword slope is required (+1: f rises with x, -1: it falls)");
+    if (dfdx != 0.0 && (dfdx > 0) != (slope > 0))
+      error->all(FLERR, "tropdem_search start: dfdx {} has the sign opposite to slope {}", dfdx, slope);
     // (an inactive search's one trial need not lie in the range it would search)
     if (active && (x0 < xmin || x0 > xmax))
       error->all(FLERR, "tropdem_search start: X0 {} outside [min, max] = [{}, {}]", x0, xmin, xmax);
     auto &slot = searches()[key];
     slot.cal = std::make_unique<Calibration>(target, tol, xmin, xmax, slope, integer, x0, active,
-                                             max_trials);
+                                             max_trials, dfdx);
     slot.x0 = arg[2];
     slot.target = target;
     slot.tol = tol;

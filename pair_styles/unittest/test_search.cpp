@@ -178,3 +178,45 @@ TEST(RootSearch, AFailureBelowTheRootStillFindsIt)
   EXPECT_LT(std::fabs(f(s.next()) - 0.71), 0.01);
   EXPECT_LE(s.next(), 3000.0);
 }
+
+TEST(RootSearch, ExpectedSlopeSolvesLinearInTwoTrials)
+{
+  // f = 0.5 + 0.8 x, root 0.2625: from 0.4 (f 0.82) the Newton step with dfdx 0.8 is
+  // 0.4 - 0.11 / 0.8 = 0.2625 exactly; without it the search halves to 0.2 first
+  auto f = [](double x) { return 0.5 + 0.8 * x; };
+  RootSearch with(0.71, 1e-9, 0.0, 6.4, +1, false);
+  with.set_dfdx(0.8);
+  EXPECT_EQ(run(with, 0.4, f), 2);
+  EXPECT_NEAR(with.next(), 0.2625, 1e-12);
+  RootSearch without(0.71, 1e-9, 0.0, 6.4, +1, false);
+  EXPECT_EQ(run(without, 0.4, f), 3);
+}
+
+TEST(RootSearch, ExpectedSlopeStepIsBoundedToAFactorTwo)
+{
+  // a hint ten times too small asks for x = 0.4 - 0.11 / 0.08 < 0: the step stops at 0.2
+  RootSearch s(0.71, 1e-9, 0.0, 6.4, +1, false);
+  s.set_dfdx(0.08);
+  s.start(0.4);
+  ASSERT_EQ(s.result(0.4, 0.82), Status::Trial);
+  EXPECT_DOUBLE_EQ(s.next(), 0.2);
+  // below the target: at most doubled
+  RootSearch u(0.71, 1e-9, 0.0, 6.4, +1, false);
+  u.set_dfdx(0.08);
+  u.start(0.1);
+  ASSERT_EQ(u.result(0.1, 0.58), Status::Trial);
+  EXPECT_DOUBLE_EQ(u.next(), 0.2);
+}
+
+TEST(RootSearch, WrongExpectedSlopeStillConverges)
+{
+  // a falling fine share f = 0.9 - 0.6 x^2 (root sqrt(0.19 / 0.6) = 0.5627) with a hint five
+  // times too steep: the search still ends within the tolerance
+  auto f = [](double x) { return 0.9 - 0.6 * x * x; };
+  RootSearch s(0.71, 1e-4, 0.05, 0.45 * 2, -1, false);
+  s.set_dfdx(-6.0);
+  const int n = run(s, 0.35, f);
+  EXPECT_EQ(s.status(), Status::Done);
+  EXPECT_NEAR(f(s.next()), 0.71, 1e-4);
+  EXPECT_LE(n, 8);
+}

@@ -513,7 +513,7 @@ def test_target_fine_reaches_the_fine_share(tmp_path):
     run_deck("prepare", runs, target_fine=target, fine_tol=0.01)
     s = summary(sample_base(runs).with_suffix(".json"))
     lines = (sample_base(runs).with_name(sample_base(runs).name + "_prep") / "fine_search.txt").read_text().splitlines()
-    assert len(lines) >= 2 and "overlaps 120 ->" in lines[0]
+    assert len(lines) >= 2 and "overlaps 120 fraction 0.30 ->" in lines[0]
     assert abs(s["fine_fraction"] - target) < 0.01
     assert s["overlaps"] < 120 and s["target_fine"] == target
     last = lines[-1].split()
@@ -527,12 +527,41 @@ def test_target_fine_limit_on_an_unplaceable_count_prepares_the_closest_trial(tm
     runs = tmp_path / "runs"
     proc = run_deck("prepare", runs, target_fine=0.70, fine_tol=0.01, fine_trials=2)
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("fine search: trial")]
-    assert len(lines) == 2 and "overlaps 120 -> fine share" in lines[0] and "not placed" in lines[1]
+    assert len(lines) == 2 and "overlaps 120 fraction 0.30 -> fine share" in lines[0] and "not placed" in lines[1]
     first = float(lines[0].split("fine share ")[1].split()[0])
     warn = [ln for ln in proc.stdout.splitlines() if ln.startswith("WARNING")]
-    assert len(warn) == 1 and "tropdem_search overlaps: 2 trials" in warn[0] and "keeping trial 120" in warn[0]
+    assert len(warn) == 1 and "tropdem_search share: 2 trials" in warn[0] and "keeping trial 120" in warn[0]
     s = summary(sample_base(runs).with_suffix(".json"))
     assert s["overlaps"] == 120 and s["fine_fraction"] == pytest.approx(first, abs=5e-7)
+
+
+def test_target_fine_by_fraction_then_target_e(tmp_path):
+    """fine_knob fraction: the cloud's solid fraction is searched (quick preset: 0.30 gives
+    0.775, a denser cloud more coarse contacts), the overlaps stay; then target_e searches
+    mu_comp, its first trial the fine search's last state (the same e, not compacted again)."""
+    runs = tmp_path / "runs"
+    run_deck("prepare", runs, target_fine=0.765, fine_tol=0.01, fine_knob="fraction", target_e=0.9)
+    base = sample_base(runs)
+    s = summary(base.with_suffix(".json"))
+    prep = base.with_name(base.name + "_prep")
+    fine = (prep / "fine_search.txt").read_text().splitlines()
+    mu = (prep / "mu_search.txt").read_text().splitlines()
+    assert len(fine) >= 2 and "overlaps 120 fraction 0.3 ->" in fine[0]
+    last = fine[-1].split()
+    assert last[last.index("overlaps") + 1] == "120" and float(last[last.index("fraction") + 1]) > 0.30
+    assert abs(float(last[last.index("share") + 1]) - 0.765) < 0.01
+    assert s["fraction"] == pytest.approx(float(last[last.index("fraction") + 1])) and s["overlaps"] == 120
+    e_fine = float(last[last.index("e") + 2])
+    assert "mu_comp 0.4 ->" in mu[0] and float(mu[0].split("e = ")[1].split()[0]) == pytest.approx(e_fine, abs=1e-4)
+    assert abs(s["e"] - 0.9) < 0.01
+
+
+def test_fraction_outside_the_fine_search_range_is_an_error(tmp_path):
+    proc = run_deck("prepare", tmp_path / "runs", check=False, target_fine=0.76, fine_knob="fraction",
+                    fraction_max=0.25)
+    assert proc.returncode == 2
+    errors = [ln for ln in proc.stdout.splitlines() if ln.startswith("ERROR")]
+    assert errors and "-var fraction 0.30" in errors[0] and "fraction_max" in errors[0], proc.stdout[-2000:]
 
 
 @pytest.mark.parametrize("var, value", [("target_fine", 1.2), ("target_fine", -0.1), ("target_e", -1)])

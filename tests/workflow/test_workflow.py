@@ -43,7 +43,7 @@ def job_counts(out: str) -> dict[str, int]:
 def expected(groups: list[str], level: str = "fast") -> dict[str, int]:
     """Jobs of the groups, counted from the config and the claims table (distinct samples and
     runs on each seed of their group: a run's sample, the claims' runs and samples, and the
-    mixture whose compaction friction a pure sample uses); tables: the figures' runs on each
+    sample whose cloud or compaction friction another uses: cloud_of, compaction_of); tables: the figures' runs on each
     seed of their group (a seeded group's figures are the seeds' bands)."""
     runs, samples = set(), set()
     for g in groups:
@@ -51,8 +51,8 @@ def expected(groups: list[str], level: str = "fast") -> dict[str, int]:
         for seed in claims.group_seeds(CONFIG, level, g):
             runs |= {(r, seed) for r in rs}
             samples |= {(s, seed) for s in ss}
-    samples |= {(CONFIG["samples"][s]["compaction_of"], seed) for s, seed in samples
-                if "compaction_of" in CONFIG["samples"][s]}
+    samples |= {(CONFIG["samples"][s][k], seed) for s, seed in samples
+                for k in ("cloud_of", "compaction_of") if k in CONFIG["samples"][s]}
     figured = {(r, seed) for g in groups for r in CONFIG["groups"][g]["runs"]
                for seed in claims.group_seeds(CONFIG, level, g)}
     return {"sample": len(samples), "lab": len(runs), "table": len(figured),
