@@ -264,7 +264,7 @@ def write(measured: list[dict], logs: list[dict], path: Path, when: _dt.datetime
         step_s = dr["loop"] / dr["steps"]
         L.append(f"**Projection for each figure group from the decks measured above** "
                  f"(workflow/config.yaml; 1 rank, one job after the other): steps from the "
-                 f"strain paths at the strain rate of p0 (as in the campaign projection below) × "
+                 f"strain paths at the strain rate of p0{' (as in the campaign projection below)' if proj else ''} × "
                  f"{step_s * 1e3:.2f} ms per step (the paper-size drained test at I = 1e-3), "
                  f"plus {pe['loop'] / 60:.1f} min per sample prepared with target_e or "
                  f"{pp['loop'] / 60:.1f} min without, loop times. Two 1-rank jobs at a time on "

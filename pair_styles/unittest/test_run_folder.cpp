@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <dirent.h>
 #include <sys/stat.h>
@@ -18,13 +20,18 @@ namespace rf = tropdem::run_folder;
 
 namespace {
 
-// a fresh folder under /tmp, removed (one level) at the end of the test
+// a fresh folder under $TMPDIR (else /tmp), removed (one level) at the end of the test
 struct Folder {
   std::string path;
   Folder()
   {
-    char tmpl[] = "/tmp/tropdem_run_folder_XXXXXX";
-    path = mkdtemp(tmpl);
+    const char *tmp = std::getenv("TMPDIR");
+    std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/tropdem_run_folder_XXXXXX";
+    std::vector<char> buf(tmpl.begin(), tmpl.end());
+    buf.push_back('\0');
+    const char *made = mkdtemp(buf.data());
+    if (!made) throw std::runtime_error("mkdtemp failed under " + tmpl);
+    path = made;
   }
   ~Folder()
   {
