@@ -42,20 +42,29 @@ def test_one_and_two_ranks_give_the_same_wall_stresses(tmp_path, sample):
         np.testing.assert_allclose(out[2][k], out[1][k], rtol=1e-7, atol=0, err_msg=k)
 
 
-def test_restart_continues_the_same_run(tmp_path, sample):
+def sheared_with_restart(tmp_path, sample, steps):
+    """The sample sheared 2 x steps with a restart file written half way (mid.restart); the
+    rows of the whole run and their steps."""
     first = f"""fix_modify cell {SHEAR}
 {thermo_line(KEYS, every=100)}
-run 1500
+run {steps}
 write_restart mid.restart
-run 1500
+run {steps}
 """
     run_lmp(restart_script(sample, first), tmp_path, name="in.first")
-    ref, ref_steps = table(tmp_path / "log.lammps")
-    second = f"""{thermo_line(KEYS, every=100)}
-run 1500
-"""
-    run_lmp(restart_script(tmp_path / "mid.restart", second), tmp_path / "second")
-    got, steps = table(tmp_path / "second" / "log.lammps")
+    return table(tmp_path / "log.lammps")
+
+
+def continued(tmp_path, folder, steps, nprocs=1):
+    """The rows of mid.restart continued for steps in tmp_path / folder."""
+    run_lmp(restart_script(tmp_path / "mid.restart", f"{thermo_line(KEYS, every=100)}run {steps}\n"),
+            tmp_path / folder, nprocs=nprocs)
+    return table(tmp_path / folder / "log.lammps")
+
+
+def test_restart_continues_the_same_run(tmp_path, sample):
+    ref, ref_steps = sheared_with_restart(tmp_path, sample, 1500)
+    got, steps = continued(tmp_path, "second", 1500)
     assert np.array_equal(steps, ref_steps)
     for k in KEYS:
         np.testing.assert_allclose(got[k], ref[k], rtol=1e-12, atol=0, err_msg=k)
@@ -65,16 +74,7 @@ run 1500
 
 def test_restart_read_on_two_ranks(tmp_path, sample):
     """A restart written on one rank continues on two (to the rank tolerance above)."""
-    first = f"""fix_modify cell {SHEAR}
-{thermo_line(KEYS, every=100)}
-run 500
-write_restart mid.restart
-run 500
-"""
-    run_lmp(restart_script(sample, first), tmp_path, name="in.first")
-    ref, _ = table(tmp_path / "log.lammps")
-    run_lmp(restart_script(tmp_path / "mid.restart", f"{thermo_line(KEYS, every=100)}run 500\n"),
-            tmp_path / "np2", nprocs=2)
-    got, _ = table(tmp_path / "np2" / "log.lammps")
+    ref, _ = sheared_with_restart(tmp_path, sample, 500)
+    got, _ = continued(tmp_path, "np2", 500, nprocs=2)
     for k in KEYS:
         np.testing.assert_allclose(got[k], ref[k], rtol=1e-7, atol=0, err_msg=k)

@@ -496,6 +496,16 @@ def gaps(x, r, L):
     return g
 
 
+# the mixture's laws, NVE and the contact counts of compute contact/phases in thermo
+PHASE_LAWS = f"""pair_style granular/tropdem phase registry
+pair_coeff * *
+neighbor {SKIN} bin
+timestep {DT}
+fix integ all nve/sphere
+compute ph all contact/phases
+thermo_style custom step c_ph[1] c_ph[2] c_ph[3] c_ph[4] c_ph[5]"""
+
+
 def periodic_preamble(data):
     return f"""
 units si
@@ -504,13 +514,7 @@ atom_modify map array
 boundary p p p
 comm_modify vel yes
 read_data {data}
-pair_style granular/tropdem phase registry
-pair_coeff * *
-neighbor {SKIN} bin
-timestep {DT}
-fix integ all nve/sphere
-compute ph all contact/phases
-thermo_style custom step c_ph[1] c_ph[2] c_ph[3] c_ph[4] c_ph[5]
+{PHASE_LAWS}
 thermo_modify format float %.12g
 variable c1 equal c_ph[1]
 variable c2 equal c_ph[2]
@@ -763,13 +767,7 @@ create_box 1 box
 create_atoms 1 single {X1} 0.025 0.025 units box
 create_atoms 1 single {X2} 0.025 0.025 units box
 set group all diameter {2 * R} density {RHO}
-pair_style granular/tropdem phase registry
-pair_coeff * *
-neighbor {SKIN} bin
-timestep {DT}
-fix integ all nve/sphere
-compute ph all contact/phases
-thermo_style custom step c_ph[1] c_ph[2] c_ph[3] c_ph[4] c_ph[5]
+{PHASE_LAWS}
 group two id 2
 contact_registry record
 run 0
