@@ -167,7 +167,7 @@ groups:
          sample_plot: "overlaps,fine_fraction"}
   "7":  {title: "Figs. 7-9: all coarse, all fine and mixture, drained 100 kPa to 20 %", figures: [7, 8, 9],
          runs: [drained_coarse, drained_fine, drained_mixture], plots: [q-ea, ev-ea, zm-ea, a-ea],
-         notes: ["The fine share: the paper preset freezes PFC's contact list (extents, detection distance D0) and generates the cloud at solid fraction 0.35; at e = 0.71 that gave 71.4 % on seed 12345 (1500 pairs, validation/skeleton.md), against 80 % with the earlier rule (every pair that touched) at fraction 0.30."]}
+         notes: ["The fine share: the paper preset freezes PFC's contact list (extents, detection distance D0), and the mixture (mix_e071) searches the generated cloud's solid fraction for the paper's 71 % on each seed (target_fine 0.71, then target_e 0.71; validation/skeleton.md); the pure samples are made from the same cloud with the mixture's compaction friction. With the earlier rule (every pair that touched) at fraction 0.30 the fine share was 80 %."]}
   "10": {title: "Figs. 10-11: adhesion F0 and D0", figures: [10, 11],
          runs: [f0d0_half, f0d0_table2, f0d0_double], plots: [q-ea, ev-ea, e-logp, zm-ea]}
   "13": {title: "Figs. 13-14: rolling resistance of the fine contacts, to 50 %", figures: [13, 14],
