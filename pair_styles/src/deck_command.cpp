@@ -139,6 +139,7 @@ const Option OPTIONS[] = {
   {"registry_velocity", "all", REAL, 0, INF, false, false, "", "", "s, PFC's velocity tolerance"},
   {"registry_distance", "all", REAL, 0, INF, false, false, "", "", "m, the largest interaction distance"},
   {"mu_comp", "all", REAL, 0, INF, false, false, "", "", ""},
+  {"p_comp", "all", REAL, 0, INF, false, false, "", "<= emod_c / 10", "Pa; 0: the compaction at p0"},
   {"target_e", "all", REAL, 0, INF, false, false, "", "", "0: no search"},
   {"e_tol", "all", REAL, 0, INF, true, false, "", "", ""},
   {"e_trials", "all", INT, 1, INF, false, false, "", "", ""},
@@ -588,6 +589,9 @@ void DeckCommand::check(const std::string &test)
     fail(fmt::format("-var p0 {}: must be <= emod_c / 10 = {} Pa (overlaps of a few % of a "
                      "radius at most; above, the sample compacts into itself: e < 0)",
                      text("p0"), num(0.1 * value("emod_c"))));
+  if (have("p_comp") && have("emod_c") && value("p_comp") > 0.1 * value("emod_c"))
+    fail(fmt::format("-var p_comp {}: must be <= emod_c / 10 = {} Pa (as p0)", text("p_comp"),
+                     num(0.1 * value("emod_c"))));
   if (have("skin") && have("d0") && !(value("skin") > value("d0")))
     fail(fmt::format("-var skin {}: must exceed d0 = {}", text("skin"), text("d0")));
   if (have("registry_rule") && text("registry_rule") == "extents" && have("margin") &&

@@ -556,6 +556,24 @@ def test_target_fine_by_fraction_then_target_e(tmp_path):
     assert abs(s["e"] - 0.9) < 0.01
 
 
+@pytest.mark.parametrize("cell", ["walls", "periodic"])
+def test_compaction_at_a_lower_pressure_then_loaded_is_looser(tmp_path, cell):
+    """-var p_comp: compacted at 20 kPa (mu_comp 0.4), then loaded to p0 = 100 kPa at Table 2
+    friction: the same cloud ends looser than compacted at p0 (quick preset, walls: e 1.088
+    against 1.046; periodic 0.907 against 0.892), at p0, its p_comp recorded and in its key."""
+    direct, low = tmp_path / "direct", tmp_path / "low"
+    run_deck("prepare", direct, cell=cell)
+    proc = run_deck("prepare", low, cell=cell, p_comp=20e3)
+    d = summary(sample_base(direct, cell=cell).with_suffix(".json"))
+    lo = summary(sample_base(low, cell=cell).with_suffix(".json"))
+    comp = [ln for ln in proc.stdout.splitlines() if ln.startswith("compaction done")]
+    assert len(comp) == 1 and abs(float(comp[0].split("p = ")[1].split()[0]) - 20e3) < 0.1 * 20e3
+    assert lo["p_comp"] == 20e3 and d["p_comp"] == 0
+    assert abs(lo["p"] - 1e5) < 0.1 * 1e5
+    assert lo["e"] > d["e"] + 0.01
+    assert sample_base(low, cell=cell).name != sample_base(direct, cell=cell).name
+
+
 def test_fraction_outside_the_fine_search_range_is_an_error(tmp_path):
     proc = run_deck("prepare", tmp_path / "runs", check=False, target_fine=0.76, fine_knob="fraction",
                     fraction_max=0.25)
