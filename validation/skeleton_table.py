@@ -4,7 +4,7 @@ comparison (item 4), as Markdown.
 Samples (--samples): per sample and seed of SAMPLES, from its summary (runs/<preset>/samples/
 <sample>[_s<seed>].json, written by decks/prepare.in): e, fine share of the contacts, Z_m per
 phase, the coarse contacts' share of p (share_p_coarse), rattlers, fabric anisotropy A,
-registry pairs, the compaction friction the search found.
+registry pairs, the compaction friction and the cloud fraction the searches found.
 
 Drained comparison:
 
@@ -83,18 +83,19 @@ def table(runs_dir: Path, cfg: dict, level: str, seed: int) -> str:
 def samples_table(runs_dir: Path, cfg: dict, seeds: list[int]) -> str:
     """One row per sample of SAMPLES and seed; a missing summary reads 'not prepared'."""
     lines = ["| sample | registry | seed | e | fine share (%) | Z_m coarse / fine | coarse share of p "
-             "| rattlers | A | registry pairs | μ_comp |", "|" + "---|" * 11]
+             "| rattlers | A | registry pairs | μ_comp | cloud fraction |", "|" + "---|" * 12]
     for key, rule in SAMPLES:
         for seed in seeds:
             name = key + C.seed_suffix(cfg, seed)
             s = C.read_sample(runs_dir, name)
             if s is None:
-                cells = ["not prepared"] + [""] * 7
+                cells = ["not prepared"] + [""] * 8
             else:
                 cells = [_f(s["e"], ".3f"), _f(100 * s["fine_fraction"], ".1f"),
                          f"{_f(s['Zm_coarse'], '.2f')} / {_f(s['Zm_fine'], '.2f')}",
                          _f(s["share_p_coarse"], ".2f"), str(int(s["rattlers"])), _f(s["A"], ".4f"),
-                         str(int(s["registry_pairs"])), _f(s["mu_comp"], ".4f")]
+                         str(int(s["registry_pairs"])), _f(s["mu_comp"], ".4f"),
+                         _f(s["fraction"], ".4f") if "fraction" in s else "–"]
             lines.append("| " + " | ".join([name, rule, str(seed)] + cells) + " |")
     return "\n".join(lines)
 

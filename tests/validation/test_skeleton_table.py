@@ -42,14 +42,14 @@ def test_samples_table_reads_each_seeds_summary(tmp_path):
     seeds = S.C.seed_values(CONFIG)[:2]
     (tmp_path / "samples").mkdir()
     summary = {"e": 0.7093, "fine_fraction": 0.7049, "Zm_coarse": 1.2634, "Zm_fine": 3.1, "share_p_coarse": 0.604,
-               "rattlers": 221, "A": -0.00512, "registry_pairs": 11885, "mu_comp": 0.22641}
+               "rattlers": 221, "A": -0.00512, "registry_pairs": 11885, "mu_comp": 0.22641, "fraction": 0.32612}
     second = "mix_e071" + S.C.seed_suffix(CONFIG, seeds[1])
     (tmp_path / "samples" / f"{second}.json").write_text(json.dumps(summary))
     out = S.samples_table(tmp_path, CONFIG, seeds).splitlines()
     row = next(l for l in out if l.startswith(f"| {second} |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert cells[1:] == ["extents", str(seeds[1]), "0.709", "70.5", "1.26 / 3.10", "0.60", "221",
-                         "-0.0051", "11885", "0.2264"]
+                         "-0.0051", "11885", "0.2264", "0.3261"]
     first = next(l for l in out if l.startswith("| mix_e071 |"))
     assert "not prepared" in first
     assert sum("| touched |" in l for l in out) == len(seeds)
