@@ -20,6 +20,7 @@ SECTIONS = {
     "decks": "bench/run_bench.py --decks (bench/deck_times.py)",
     "timestep": "bench/timestep_study.py",
     "comm": "bench/comm_study.py",
+    "prep": "bench/prep_search.py",
 }
 
 HEAD = """# tropdem benchmarks

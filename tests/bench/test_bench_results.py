@@ -23,15 +23,15 @@ def test_a_section_is_written_and_read_back(tmp_path):
 def test_rewriting_one_section_keeps_the_others_in_order(tmp_path):
     out = tmp_path / "RESULTS.md"
     # written in another order than the file's: the file follows results.SECTIONS
-    for name in ("comm", "bench", "timestep", "decks"):
+    for name in reversed(list(results.SECTIONS)):
         results.write_section(name, f"## {name}\n\nfirst {name}\n", out)
     results.write_section("decks", "## decks\n\nsecond decks\n", out)
     got = results.sections(out)
     assert list(got) == list(results.SECTIONS)
     assert got["decks"] == "## decks\n\nsecond decks\n"
-    for name in ("bench", "timestep", "comm"):
+    for name in set(results.SECTIONS) - {"decks"}:
         assert got[name] == f"## {name}\n\nfirst {name}\n"
-    assert out.read_text().count("first") == 3 and "first decks" not in out.read_text()
+    assert out.read_text().count("first") == len(results.SECTIONS) - 1 and "first decks" not in out.read_text()
 
 
 def test_an_unknown_section_is_refused(tmp_path):
