@@ -36,6 +36,7 @@ import platform
 import re
 import socket
 import subprocess
+import tempfile
 import sys
 from pathlib import Path
 
@@ -264,6 +265,33 @@ RUN_COMMITS = re.compile(r"at commit ([0-9a-f]{7,40}(?:, [0-9a-f]{7,40})*);")
 
 def short(text: str, n: int = 140) -> str:
     return text if len(text) <= n else text[:n - 1].rstrip() + "…"
+
+
+def claims_at(rev: str) -> list[dict] | None:
+    """The claims table (docs/model.md §9, parsed by claims.read_claims) at commit rev; None
+    where that version has none."""
+    text = git("show", f"{rev}:docs/model.md")
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "model.md"
+        path.write_text(text)
+        try:
+            return C.read_claims(path)
+        except ValueError:
+            return None
+
+
+def claims_changed() -> str:
+    """'<hash> <date>' of the newest commit that changed validation/claims.py or a row of the
+    claims table (docs/model.md §9; the rest of docs/model.md does not judge a run), '' if none."""
+    for line in git("log", "--format=%h %cs", "--", "docs/model.md", "validation/claims.py").splitlines():
+        c = line.split()[0]
+        if c == "unknown":
+            return ""
+        if "validation/claims.py" in git("show", "--format=", "--name-only", c).split():
+            return line
+        if claims_at(c) != claims_at(f"{c}^"):
+            return line
+    return ""
 
 
 def watched_history() -> list[str]:
@@ -558,10 +586,11 @@ def assemble(cfg: dict, level: str, out: Path) -> str:
             groups.append(f"| {levels_title(cfg)} | {'measured' if there else NOT_RUN} | "
                           f"{since(body) if there else '–'} |")
     tally = [r[3] for r in summary]
-    last = git("log", "-1", "--format=%h %cs", "--", "docs/model.md", "validation/claims.py")
+    last = claims_changed()
     parts += ["## Summary: every claim of the paper", "",
               f"The claims table (docs/model.md §9) and its verdict code (validation/claims.py) last "
-              f"changed at commit {last or 'unknown'} (`git log -- docs/model.md validation/claims.py`); "
+              f"changed at commit {last or 'unknown'} (the newest commit of `git log -- docs/model.md "
+              "validation/claims.py` that changed claims.py or §9); "
               "each claim has the commit its section's runs were made at and the commits that changed "
               f"{' or '.join(f'`{w}/`' for w in WATCHED)} (not *.md) since (0: its numbers are those of "
               "the current code).", "",

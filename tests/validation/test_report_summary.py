@@ -200,3 +200,20 @@ def test_wall_time_without_runs_is_not_measured(tmp_path, monkeypatch):
     assert f"LAMMPS wall time: not measured (no job's log.lammps under runs/{preset}/" in full
     assert "0.00 h" not in full
     assert all(r[3] == "**not run**" for r in summary_rows(full).values())
+
+
+def test_claims_changed_is_the_newest_change_of_the_table_or_its_code():
+    """The summary's 'last changed' commit: the newest commit that changed validation/claims.py
+    or a row of docs/model.md §9 — not one that edited another part of docs/model.md (there
+    were such commits after it when this test was written: adbbc8d, ecb21fd)."""
+    got = report.claims_changed()
+    assert got, "no commit found"
+    c = got.split()[0]
+
+    def changes(rev):
+        return ("validation/claims.py" in report.git("show", "--format=", "--name-only", rev).split()
+                or report.claims_at(rev) != report.claims_at(f"{rev}^"))
+
+    assert changes(c)
+    newer = report.git("log", "--format=%h", f"{c}..HEAD", "--", "docs/model.md", "validation/claims.py").split()
+    assert not [n for n in newer if changes(n)]
