@@ -21,6 +21,7 @@ SECTIONS = {
     "timestep": "bench/timestep_study.py",
     "comm": "bench/comm_study.py",
     "prep": "bench/prep_search.py",
+    "prepcost": "bench/prep_costs.py",
 }
 
 HEAD = """# tropdem benchmarks

@@ -28,3 +28,18 @@ def test_table_rows_and_ratio_against_the_same_target():
     assert lines[1].endswith("| 0.67 |") and "| 6.7 |" in lines[1]
     assert "(fine: 0.35 → 0.717)" in lines[2] and lines[2].endswith("| – |")
 
+
+def test_costs_table_ratio_and_seed_range():
+    import prep_costs
+    s0 = {"e": 0.71, "fine_fraction": 0.715, "Zm_coarse": 1.24, "Zm_fine": 3.14, "A": -0.011}
+    s1 = dict(s0, e=0.69, fine_fraction=0.70, A=0.004)
+    raw = {"date": "d", "commit": "c", "jobs": 2, "machine": "m", "load0": "0", "load1": "0",
+           "rows": [{"name": "base", "label": "paper preset", "status": 0, "cpu": 240.0, "wall": 250.0, "summary": s0},
+                    {"name": "dt04", "label": "dtfactor_prep 0.4", "status": 0, "cpu": 120.0, "wall": 130.0, "summary": s1},
+                    {"name": "dt05", "label": "dtfactor_prep 0.5", "status": 1, "cpu": 10.0, "wall": 10.0, "summary": {}}],
+           "scatter": [s0, s1], "scatter_names": ["mix_e071", "mix_e071_s777"]}
+    lines = prep_costs.render(raw).splitlines()
+    row = {ln.split(" | ")[0]: ln for ln in lines if ln.startswith("| ")}
+    assert row["| dtfactor_prep 0.4"].endswith("| 2.0 | 2.2 | 0.50 |") and "| 0.690 | 70.0 |" in row["| dtfactor_prep 0.4"]
+    assert "failed: 1" in row["| dtfactor_prep 0.5 (failed: 1)"] and row["| dtfactor_prep 0.5 (failed: 1)"].endswith("| – |")
+    assert "| 0.020 | 1.5 | 0.00 | 0.00 | 0.015 |" in row["| *range over seeds* (mix_e071, mix_e071_s777)"]
