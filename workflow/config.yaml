@@ -71,10 +71,12 @@ samples:
   oedo_e090: {cloud_of: mix_e071}
   # Fig. 16: drained, e = 0.71, three confining pressures (the paper does not list them; ours)
   mix_e071_p200: {cloud_of: mix_e071, p0: 200e3, mu_comp: {paper: 0.23}, target_e: {paper: 0.71}}
-  # at 400 kPa e = 0.71 cannot be made: measured at paper size (fast level, commit bba418d),
-  # mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 give e = 0.694 / 0.688 / 0.686 / 0.682 / 0.695 (the soft
-  # fine contacts, E_f = 30 MPa, close the packing whatever the compaction friction); this
-  # sample is the preset's compaction (mu_comp 0.4, e = 0.694)
+  # at 400 kPa the sample is the preset's compaction (mu_comp 0.4): with the touched rule at
+  # fraction 0.30 (commit bba418d) mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gave e = 0.694 / 0.688 /
+  # 0.686 / 0.682 / 0.695 (the soft fine contacts, E_f = 30 MPa, close the packing whatever the
+  # compaction friction); with the mixture's cloud now, e = 0.707 (seed 12345, ecb21fd), and
+  # compaction at 50 kPa then loading to 400 kPa (-var p_comp) gives 0.705 / 0.695 (mu_comp
+  # 0.4 / 1.6): group 16's notes
   mix_p400:      {cloud_of: mix_e071, p0: 400e3}
   # Figs. 17-18: undrained at 100, 300, 510 kPa; Fig. 17 e = 0.69, Fig. 18 e = 0.82 (Table 1
   # gives 0.66-0.82; the second void ratio is our choice). Compaction at p0 with mu_comp 0.4
@@ -185,8 +187,8 @@ groups:
   "16": {title: "Fig. 16: drained at e = 0.71 and three confining pressures", figures: [16],
          runs: [drained_p100, drained_p200, drained_p400], plots: [q-ea, ev-ea],
          notes: ["The paper does not state the three confining pressures; ours are 100, 200 and 400 kPa.",
-                 "e = 0.71 cannot be made at 400 kPa: compaction with mu_comp 0.4 / 0.8 / 1.6 / 3.2 / 6.4 gives e = 0.694 / 0.688 / 0.686 / 0.682 / 0.695 (measured; the soft fine contacts close the packing whatever the compaction friction), so the 400 kPa sample has e = 0.694.",
-                 "Nor does the laboratory's path make it (decks/prepare.in -var p_comp; commit ecb21fd, paper size, seed 12345's mixture cloud, 2026-12-22): compacted at 50 kPa (mu_comp 0.4: e 0.924; 1.6: e 1.152), then loaded isotropically to 400 kPa at Table 2 friction, e = 0.705 and 0.695, against 0.707 compacted at 400 kPa directly (mu_comp 0.4): at 400 kPa e does not depend on the path."]}
+                 "At 400 kPa the sample is the preset's compaction (mu_comp 0.4), not searched for e = 0.71: with the earlier registry rule (touched) at cloud fraction 0.30 it gave e = 0.694, and mu_comp 0.8 / 1.6 / 3.2 / 6.4 gave 0.688 / 0.686 / 0.682 / 0.695 (commit bba418d: the soft fine contacts close the packing whatever the compaction friction); with the mixture's cloud of the paper preset (extents, seed 12345's fraction 0.35) mu_comp 0.4 gives e = 0.707 (commit ecb21fd, 2026-12-22).",
+                 "The laboratory's path does not loosen it (decks/prepare.in -var p_comp; commit ecb21fd, paper size, seed 12345's mixture cloud, 2026-12-22): compacted at 50 kPa (mu_comp 0.4: e 0.924; 1.6: e 1.152), then loaded isotropically to 400 kPa at Table 2 friction, e = 0.705 and 0.695, against 0.707 compacted at 400 kPa directly: at 400 kPa e does not depend on the path."]}
   "17": {title: "Figs. 17-18: undrained at 100, 300 and 510 kPa", figures: [17, 18],
          runs: [und_e069_p100, und_e069_p300, und_p510, und_e082_p100],
          plots: [q-p, q-ea],
