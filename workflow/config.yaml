@@ -124,7 +124,7 @@ runs:
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
   drained_p200: {sample: mix_e071_p200, deck: triaxial_drained, label: "200 kPa",
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
-  drained_p400: {sample: mix_p400, deck: triaxial_drained, label: "400 kPa (e 0.69)",
+  drained_p400: {sample: mix_p400, deck: triaxial_drained, label: "400 kPa (preset compaction)",
                  vars: {ea_max: 0.20, loop1: 0.05, loop2: 0.10, loop3: 0.15}}
   # undrained to eps_a = 30 %: at 20 % the 510 kPa run's q/p' still rose (1.17 / 1.34 / 1.43 at
   # 10 / 15 / 20 %); the claims test that each end is steady over the last 5 % (docs/model.md §9)
