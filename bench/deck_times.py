@@ -11,7 +11,6 @@ import datetime as _dt
 import json
 import math
 import re
-import subprocess
 import sys
 from pathlib import Path
 
@@ -24,6 +23,7 @@ CONFIG = ROOT / "workflow" / "config.yaml"
 PAPER_RAW = HERE / "decks_paper.json"
 
 from lmp import run_lammps  # noqa: E402
+from prep_run import git, loadavg  # noqa: E402
 from results import RESULTS, section, write_section  # noqa: E402
 from tropdem_post.lammps_log import parse_log  # noqa: E402
 
@@ -48,13 +48,8 @@ RHO, EMAX, RMIN, D50 = 2710.0, 370e6, 2e-3, 0.01264     # d50 of the loguniform 
 DT_LAB = 0.4 * RMIN * math.sqrt(8 * RHO / (3 * EMAX))
 
 
-def loadavg() -> str:
-    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
-
-
 def commit() -> str:
-    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                          text=True).stdout.strip()
+    return git("rev-parse", "--short", "HEAD")
 
 
 def run_deck(preset: str, ranks: int, label: str, deck: str, extra: dict) -> dict:
